@@ -1,0 +1,121 @@
+"""The pumping controller of figure 4: four states on the swing's angle and velocity, plus coasting.
+
+Moving forward (behind and ahead of the pivot) the child leans back and extends the legs; moving backward
+the arms pull the body toward the lower rod and the legs bend. The states behind-forward and
+ahead-backward share the laws of their neighbours and only stop false transitions near the bottom.
+The swing's phase is read from the line between the pivot and the whole system's centre of mass, a clean
+signal (the top rod whips against the lower rod). Each lean is started a little before the extreme,
+once the angle passes `ANTICIPATE` of the last amplitude on that side. Coasting holds the last pose.
+"""
+import numpy as np
+
+from ..fsm import Machine, State, Transition
+from ..servo import ServoBank
+from .schedule import command_at
+
+ANTICIPATE = 0.85
+POSTURES_DEG = {
+    # joint set points in degrees, flexion positive; the shoulder is solved so the hands reach the rope
+    "lean_back": {"waist": -20.0, "hip": 70.0, "knee": 0.0, "ankle": -35.0, "elbow": 25.0, "wrist": 0.0},
+    "pull_in": {"waist": -10.0, "hip": 80.0, "knee": 130.0, "ankle": 0.0, "elbow": 150.0, "wrist": 10.0},
+}
+PHASES = ("behind_forward", "ahead_forward", "ahead_backward", "behind_backward")
+LAW = {"behind_forward": "lean_back", "ahead_forward": "lean_back",
+       "ahead_backward": "pull_in", "behind_backward": "pull_in"}
+
+
+class SwingController:
+    signal_shapes = {"sig_swing_angle": (), "sig_knee": (), "sig_knee_desired": (), "sig_elbow": (),
+                     "sig_elbow_desired": (), "sig_command": ()}
+
+    def __init__(self, model, data, schedule, postures, rng, variation=0.0, control_dt=0.01):
+        self.model, self.data, self.schedule = model, data, schedule
+        self.postures, self.rng, self.variation, self.dt = postures, rng, variation, control_dt
+        self.servos = ServoBank(model, data, list(postures["lean_back"]))
+        self.pivot = data.body("frame").xpos
+        self.q = {n: model.jnt_qposadr[model.joint(n).id] for n in ("swing_pivot", "knee", "elbow")}
+        self.a = {n: model.actuator(n).id for n in ("knee", "elbow")}
+        self.amp = {"front": None, "back": None}
+        self.phi_prev = None
+        self.obs = {"phi": 0.0, "phidot": 0.0, "turn": 0, "command": "pump"}
+        self.events = []
+        self.machine = self._machine()
+        self.machines = [self.machine]
+
+    def _machine(self):
+        states = [State(p, LAW[p]) for p in PHASES] + [State("coast", None)]
+        o = self.obs
+        front = lambda: ANTICIPATE * self.amp["front"] if self.amp["front"] else np.inf
+        back = lambda: ANTICIPATE * self.amp["back"] if self.amp["back"] else np.inf
+        pump = [
+            Transition("behind_forward", "ahead_forward", lambda o: o["phi"] > 0, "passes the bottom"),
+            Transition("ahead_forward", "ahead_backward", lambda o: o["phidot"] < 0 or o["phi"] > front(),
+                       "nears the front extreme"),
+            Transition("ahead_backward", "behind_backward", lambda o: o["phi"] < 0, "passes the bottom"),
+            Transition("behind_backward", "behind_forward", lambda o: o["phidot"] > 0 or o["phi"] < -back(),
+                       "nears the back extreme"),
+        ]
+        to_coast = [Transition(p, "coast", lambda o: o["command"] == "coast", "user: coast") for p in PHASES]
+        # pumping resumes at the next extreme, where its lean would have started
+        from_coast = [
+            Transition("coast", "behind_forward", lambda o: o["command"] == "pump" and o["turn"] > 0, "user: pump"),
+            Transition("coast", "ahead_backward", lambda o: o["command"] == "pump" and o["turn"] < 0, "user: pump"),
+        ]
+        del o
+        return Machine("pump", states, to_coast + pump + from_coast, initial=PHASES[0])
+
+    def start(self, start_angle):
+        """Enter the phase the swing starts in, released from rest at `start_angle`."""
+        phase = "ahead_backward" if start_angle > 0 else "behind_forward"
+        self.machine.force(phase, 0.0)
+        self._apply(self.machine.state)
+
+    def _observe(self, t):
+        d = self.data
+        com = d.subtree_com[1]  # the frame's subtree: rods and child
+        rel = com - self.pivot
+        phi = float(np.arctan2(rel[0], -rel[2]))
+        phidot = 0.0 if self.phi_prev is None else (phi - self.phi_prev) / self.dt
+        self.phi_prev = phi
+        o = self.obs
+        o["turn"] = (1 if o["phidot"] < 0 <= phidot else -1 if o["phidot"] > 0 >= phidot else 0)
+        o["phi"], o["phidot"], o["command"] = phi, phidot, command_at(self.schedule, t)
+        return o
+
+    def _track_amplitude(self, o):
+        cur = self.machine.current
+        if cur in ("ahead_forward", "ahead_backward") and o["phi"] > 0:
+            self._peak = max(getattr(self, "_peak", 0.0), o["phi"])
+        if cur in ("behind_backward", "behind_forward") and o["phi"] < 0:
+            self._trough = max(getattr(self, "_trough", 0.0), -o["phi"])
+
+    def control(self, t):
+        o = self._observe(t)
+        self._track_amplitude(o)
+        before = self.machine.current
+        new = self.machine.step(o, t)
+        if new is None:
+            return
+        if before == "ahead_backward" and new.name == "behind_backward":
+            self.amp["front"], self._peak = getattr(self, "_peak", None), 0.0
+        if before == "behind_forward" and new.name == "ahead_forward":
+            self.amp["back"], self._trough = getattr(self, "_trough", None), 0.0
+        self.events.append({"t": round(t, 6), "kind": "state", "machine": "pump", "from": before, "to": new.name})
+        self._apply(new)
+
+    def _apply(self, state):
+        if state.law is None:
+            return
+        target = dict(self.postures[state.law])
+        if self.variation > 0:
+            jitter = self.rng.normal(0.0, np.radians(3.0) * self.variation, len(target))
+            target = {k: v + j for (k, v), j in zip(target.items(), jitter)}
+        self.servos.apply(target)
+
+    def signals(self):
+        d, q, a = self.data, self.q, self.a
+        return {"sig_swing_angle": d.qpos[q["swing_pivot"]], "sig_knee": d.qpos[q["knee"]],
+                "sig_knee_desired": d.ctrl[a["knee"]], "sig_elbow": d.qpos[q["elbow"]],
+                "sig_elbow_desired": d.ctrl[a["elbow"]],
+                "sig_command": 1.0 if self.obs["command"] == "pump" else 0.0}
+

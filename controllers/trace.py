@@ -1,0 +1,146 @@
+"""The trace of the contract: preallocated arrays filled at the trace rate, written once at the end.
+
+Samples fall on physics steps exactly (the trace rate divides the physics rate), so `xpos` recomputes from
+`qpos` to round-off. Frames for a bake are sampled separately, at the frame times, by blending the two
+physics steps around each frame time (see `FrameSampler`).
+"""
+import json
+import os
+import tempfile
+
+import mujoco
+import numpy as np
+
+
+def body_names(model):
+    return [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, i) for i in range(model.nbody)]
+
+
+def names(model, kind, count):
+    return [mujoco.mj_id2name(model, kind, i) for i in range(count)]
+
+
+class TraceRecorder:
+    def __init__(self, model, data, steps, signal_shapes, machines):
+        n = len(steps)
+        self.model, self.data, self.steps = model, data, np.asarray(steps)
+        self.t = self.steps * model.opt.timestep
+        self.qpos = np.empty((n, model.nq))
+        self.qvel = np.empty((n, model.nv))
+        self.act_force = np.empty((n, model.nu))
+        self.xpos = np.empty((n, model.nbody, 3))
+        self.xquat = np.empty((n, model.nbody, 4))
+        self.signals = {name: np.empty((n, *shape)) for name, shape in signal_shapes.items()}
+        self.machines = machines
+        self.states = {m.name: np.empty(n, dtype=np.int32) for m in machines}
+        self.count = 0
+
+    def sample(self, signals):
+        i, d = self.count, self.data
+        self.qpos[i] = d.qpos
+        self.qvel[i] = d.qvel
+        self.act_force[i] = d.actuator_force
+        self.xpos[i] = d.xpos
+        self.xquat[i] = d.xquat
+        for name, value in signals().items():
+            self.signals[name][i] = value
+        for m in self.machines:
+            self.states[m.name][i] = m.index
+        self.count += 1
+        if not np.isfinite(d.qpos).all() or not np.isfinite(d.qvel).all():
+            from .errors import SimulationError
+
+            raise SimulationError(f"non-finite state at t={d.time:.4f}s: the simulation diverged")
+
+    def arrays(self):
+        out = {"t": self.t, "qpos": self.qpos, "qvel": self.qvel, "act_force": self.act_force,
+               "xpos": self.xpos, "xquat": self.xquat}
+        out.update({f"state_{k}": v for k, v in self.states.items()})
+        out.update(self.signals)
+        return {k: v[: self.count] for k, v in out.items()}
+
+
+class FrameSampler:
+    """Body frames at arbitrary times, blended between the physics steps around each time.
+
+    Positions are interpolated linearly and orientations by normalised linear interpolation of the
+    quaternions (after aligning their signs), which is the same as slerp to well under a degree here.
+    """
+
+    def __init__(self, model, data, times):
+        self.data = data
+        dt = model.opt.timestep
+        self.times = np.asarray(times, dtype=float)
+        self.lo = np.floor(self.times / dt + 1e-9).astype(np.int64)
+        self.w = self.times / dt - self.lo
+        n = len(self.times)
+        self.xpos = np.empty((n, model.nbody, 3))
+        self.xquat = np.empty((n, model.nbody, 4))
+        self._lo_pos = np.empty((model.nbody, 3))
+        self._lo_quat = np.empty((model.nbody, 4))
+        self.count = 0
+
+    def steps(self):
+        """The physics steps this sampler needs to see: each frame's lower step, and the next one."""
+        return np.unique(np.concatenate([self.lo, self.lo + 1]))
+
+    def at_step(self, step):
+        while self.count < len(self.times):
+            i = self.count
+            if step == self.lo[i]:
+                self._lo_pos[:] = self.data.xpos
+                self._lo_quat[:] = self.data.xquat
+                if self.w[i] < 1e-9:
+                    self._blend(i, 0.0)
+                    continue
+                return
+            if step == self.lo[i] + 1:
+                self._blend(i, self.w[i])
+                continue
+            return
+
+    def _blend(self, i, w):
+        d = self.data
+        self.xpos[i] = (1 - w) * self._lo_pos + w * d.xpos
+        q1 = d.xquat.copy()
+        flip = np.sum(q1 * self._lo_quat, axis=1) < 0
+        q1[flip] *= -1
+        q = (1 - w) * self._lo_quat + w * q1
+        self.xquat[i] = q / np.linalg.norm(q, axis=1, keepdims=True)
+        self.count += 1
+
+
+def check_writable(path, option):
+    """Raise InputError unless `path` can be written (its folder exists and is writable)."""
+    from .errors import InputError
+
+    folder = os.path.dirname(os.path.abspath(path)) or "."
+    if os.path.isdir(path):
+        raise InputError(option, path, "a file path is needed, and this is a folder")
+    if not os.path.isdir(folder):
+        raise InputError(option, path, f"the folder {folder} does not exist")
+    if not os.access(folder, os.W_OK) or (os.path.exists(path) and not os.access(path, os.W_OK)):
+        raise InputError(option, path, "the path is not writable")
+
+
+def write_npz(path, arrays):
+    """Write `arrays` with numpy's savez to `path` atomically: a reader never sees a partial file."""
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(suffix=".npz", dir=folder)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            np.savez(fh, **arrays)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def trace_arrays(result):
+    """The contract's arrays for a finished run (see sim.Result)."""
+    arrays = result.trace.arrays()
+    arrays["meta"] = np.array(json.dumps(result.meta, sort_keys=True))
+    arrays["mjcf"] = np.array(result.mjcf)
+    arrays["events"] = np.array(json.dumps(result.events))
+    return arrays

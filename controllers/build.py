@@ -30,6 +30,7 @@ class Rig:
     characters: dict = field(default_factory=dict)   # armature name -> [body names, root first]
     props: list = field(default_factory=list)
     shapes: dict = field(default_factory=dict)       # body name -> [Shape]
+    curves: dict = field(default_factory=dict)       # custom property on the armature -> (character, signal)
 
     def draw(self, body, shape):
         self.shapes.setdefault(body, []).append(shape)
@@ -119,7 +120,10 @@ def hinge(body, name, axis, joint_range, armature=0.002, damping=0.0):
     j.limited = mujoco.mjtLimited.mjLIMITED_TRUE
     j.solref_limit = np.array([0.004, 1.0])
     j.armature = armature
-    j.damping = np.array([damping, 0.0, 0.0])
+    try:
+        j.damping = np.array([damping, 0.0, 0.0])   # mujoco 4: damping is a polynomial
+    except TypeError:
+        j.damping = damping                        # mujoco 3.3.7 (the Intel Mac build)
     return j
 
 

@@ -7,6 +7,7 @@ physics steps around each frame time (see `FrameSampler`).
 import json
 import os
 import tempfile
+import zipfile
 
 import mujoco
 import numpy as np
@@ -124,12 +125,19 @@ def check_writable(path, option):
 
 
 def write_npz(path, arrays):
-    """Write `arrays` with numpy's savez to `path` atomically: a reader never sees a partial file."""
+    """Write `arrays` as an .npz (what numpy's savez writes) to `path`, atomically and reproducibly.
+
+    numpy's own savez stamps each member with the current time; here every member gets a fixed date, so
+    the same trace gives the same bytes. A reader never sees a partial file (write, then rename).
+    """
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(suffix=".npz", dir=folder)
     try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, **arrays)
+        with os.fdopen(fd, "wb") as fh, zipfile.ZipFile(fh, "w", zipfile.ZIP_STORED) as zf:
+            for key in sorted(arrays):
+                info = zipfile.ZipInfo(f"{key}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+                with zf.open(info, "w", force_zip64=True) as member:
+                    np.lib.format.write_array(member, np.asanyarray(arrays[key]), allow_pickle=False)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):

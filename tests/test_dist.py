@@ -21,6 +21,7 @@ BUILD_SCRIPT = ROOT / "tools" / "build_dist.py"
 PLATFORMS = ("linux-x64", "linux-arm64", "macos-arm64", "macos-x64", "windows-x64")
 PACKAGE_DIRS = ("addon", "controllers", "operators")
 EXCLUDED_PREFIXES = ("tests/", ".venv", "tools/", "bench/", ".git/", ".ci/", "dist/")
+DEV_ARTEFACTS = ("MUJOCO_LOG.TXT", ".npz", ".blend1")
 
 pytestmark = pytest.mark.network
 
@@ -96,6 +97,7 @@ def test_linux_zip_holds_the_extension_and_no_dev_files(dist):
     assert {"__init__.py", "blender_manifest.toml"} <= names
     assert not [n for n in names if n.startswith(EXCLUDED_PREFIXES)]
     assert not [n for n in names if "__pycache__/" in n or n.endswith(".pyc")]
+    assert not [n for n in names if n.endswith(DEV_ARTEFACTS)]
     sources = load_build_dist().git_files()
     expected = {p for p in sources if p.startswith(tuple(d + "/" for d in PACKAGE_DIRS)) and p.endswith(".py")}
     assert expected <= names, sorted(expected - names)

@@ -92,7 +92,7 @@ def blender_ext_path() -> Path:
 
 def load_blender_ext():
     spec = importlib.util.spec_from_file_location("blender_ext", blender_ext_path())
-    module = importlib.util.module_from_spec(spec)
+    module = sys.modules["blender_ext"] = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
 
@@ -227,15 +227,18 @@ def zip_entry(name: str, mode: int = 0o644) -> zipfile.ZipInfo:
 
 def write_zip(out: Path, files: list[str], manifest_text: str, wheels: list[Path]) -> None:
     tmp = out.with_name(f".{out.name}.tmp")
-    with zipfile.ZipFile(tmp, "w", compresslevel=9) as zf:
-        zf.writestr(zip_entry(MANIFEST), manifest_text)
-        for path in files:
-            mode = 0o755 if os.access(ROOT / path, os.X_OK) else 0o644
-            zf.writestr(zip_entry(path, mode), (ROOT / path).read_bytes())
-        for wheel in wheels:
-            with zf.open(zip_entry(f"wheels/{wheel.name}"), "w") as dst, open(wheel, "rb") as src:
-                shutil.copyfileobj(src, dst, 1 << 20)
-    os.replace(tmp, out)
+    try:
+        with zipfile.ZipFile(tmp, "w", compresslevel=9) as zf:
+            zf.writestr(zip_entry(MANIFEST), manifest_text)
+            for path in files:
+                mode = 0o755 if os.access(ROOT / path, os.X_OK) else 0o644
+                zf.writestr(zip_entry(path, mode), (ROOT / path).read_bytes())
+            for wheel in wheels:
+                with zf.open(zip_entry(f"wheels/{wheel.name}"), "w") as dst, open(wheel, "rb") as src:
+                    shutil.copyfileobj(src, dst, 1 << 20)
+        os.replace(tmp, out)
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -276,8 +279,13 @@ def build_platform(platform: str, out_dir: Path, cache: Path, blender_ext) -> Pa
     wheels = platform_wheels(TARGETS[platform], cache)
     text = generated_manifest(manifest_text, platform, [f"./wheels/{w.name}" for w in wheels])
     out = out_dir / f"{manifest['id']}-{manifest['version']}-{platform}.zip"
+    out.unlink(missing_ok=True)  # a failed build leaves no zip behind, not even an older one
     write_zip(out, extension_files(manifest, blender_ext), text, wheels)
-    check_zip(out, platform, blender_ext)
+    try:
+        check_zip(out, platform, blender_ext)
+    except BuildError:
+        out.unlink()
+        raise
     return out
 
 

@@ -14,6 +14,10 @@ from ..servo import ServoBank
 from .schedule import command_at
 
 ANTICIPATE = 0.85
+#: seconds a state is held before "nears the extreme" may fire: a pose change jerks the centre of mass
+#: (at release, and at each lean), which reverses its measured velocity for a few steps and would
+#: otherwise pass for the extreme; the lean itself comes about 0.3 s after the bottom
+MIN_DWELL = 0.15
 POSTURES_DEG = {
     # joint set points in degrees, flexion positive; the shoulder is solved so the hands reach the rope
     "lean_back": {"waist": -20.0, "hip": 70.0, "knee": 0.0, "ankle": -35.0, "elbow": 25.0, "wrist": 0.0},
@@ -37,7 +41,8 @@ class SwingController:
         self.a = {n: model.actuator(n).id for n in ("knee", "elbow")}
         self.amp = {"front": None, "back": None}
         self.phi_prev = None
-        self.obs = {"phi": 0.0, "phidot": 0.0, "turn": 0, "command": "pump"}
+        self.obs = {"phi": 0.0, "phidot": 0.0, "in_state": 0.0, "command": "pump"}
+        self._since = 0.0  # when the current state was entered
         self.events = []
         self.machine = self._machine()
         self.machines = [self.machine]
@@ -49,17 +54,22 @@ class SwingController:
         back = lambda: ANTICIPATE * self.amp["back"] if self.amp["back"] else np.inf
         pump = [
             Transition("behind_forward", "ahead_forward", lambda o: o["phi"] > 0, "passes the bottom"),
-            Transition("ahead_forward", "ahead_backward", lambda o: o["phidot"] < 0 or o["phi"] > front(),
+            Transition("ahead_forward", "ahead_backward", lambda o: o["in_state"] > MIN_DWELL and (o["phidot"] < 0 or o["phi"] > front()),
                        "nears the front extreme"),
             Transition("ahead_backward", "behind_backward", lambda o: o["phi"] < 0, "passes the bottom"),
-            Transition("behind_backward", "behind_forward", lambda o: o["phidot"] > 0 or o["phi"] < -back(),
+            Transition("behind_backward", "behind_forward", lambda o: o["in_state"] > MIN_DWELL and (o["phidot"] > 0 or o["phi"] < -back()),
                        "nears the back extreme"),
         ]
         to_coast = [Transition(p, "coast", lambda o: o["command"] == "coast", "user: coast") for p in PHASES]
-        # pumping resumes at the next extreme, where its lean would have started
+        # pumping resumes at once, in the phase the swing is in: waiting for the next extreme would lose the
+        # half-cycle in progress (the held pose is often that phase's own, so nothing would change), and the
+        # first extremes after a coast must already gain
+        resume = lambda o: o["command"] == "pump"
         from_coast = [
-            Transition("coast", "behind_forward", lambda o: o["command"] == "pump" and o["turn"] > 0, "user: pump"),
-            Transition("coast", "ahead_backward", lambda o: o["command"] == "pump" and o["turn"] < 0, "user: pump"),
+            Transition("coast", "ahead_forward", lambda o: resume(o) and o["phi"] >= 0 and o["phidot"] >= 0, "user: pump"),
+            Transition("coast", "ahead_backward", lambda o: resume(o) and o["phi"] >= 0 and o["phidot"] < 0, "user: pump"),
+            Transition("coast", "behind_backward", lambda o: resume(o) and o["phi"] < 0 and o["phidot"] < 0, "user: pump"),
+            Transition("coast", "behind_forward", lambda o: resume(o) and o["phi"] < 0 and o["phidot"] >= 0, "user: pump"),
         ]
         del o
         return Machine("pump", states, to_coast + pump + from_coast, initial=PHASES[0])
@@ -78,8 +88,8 @@ class SwingController:
         phidot = 0.0 if self.phi_prev is None else (phi - self.phi_prev) / self.dt
         self.phi_prev = phi
         o = self.obs
-        o["turn"] = (1 if o["phidot"] < 0 <= phidot else -1 if o["phidot"] > 0 >= phidot else 0)
         o["phi"], o["phidot"], o["command"] = phi, phidot, command_at(self.schedule, t)
+        o["in_state"] = t - self._since
         return o
 
     def _track_amplitude(self, o):
@@ -88,6 +98,21 @@ class SwingController:
             self._peak = max(getattr(self, "_peak", 0.0), o["phi"])
         if cur in ("behind_backward", "behind_forward") and o["phi"] < 0:
             self._trough = max(getattr(self, "_trough", 0.0), -o["phi"])
+        if cur == "coast":
+            # keep the amplitudes up while coasting, so the anticipation is right when pumping resumes
+            side = "front" if o["phi"] > 0 else "back"
+            if side == "front":
+                self._peak = max(getattr(self, "_peak", 0.0), o["phi"])
+            else:
+                self._trough = max(getattr(self, "_trough", 0.0), -o["phi"])
+            last = getattr(self, "_coast_side", side)
+            if side != last and last == "front":
+                self.amp["front"], self._peak = self._peak, 0.0
+            elif side != last:
+                self.amp["back"], self._trough = self._trough, 0.0
+            self._coast_side = side
+        else:
+            self._coast_side = None
 
     def control(self, t):
         o = self._observe(t)
@@ -100,6 +125,7 @@ class SwingController:
             self.amp["front"], self._peak = getattr(self, "_peak", None), 0.0
         if before == "behind_forward" and new.name == "ahead_forward":
             self.amp["back"], self._trough = getattr(self, "_trough", None), 0.0
+        self._since = t
         self.events.append({"t": round(t, 6), "kind": "state", "machine": "pump", "from": before, "to": new.name})
         self._apply(new)
 

@@ -46,6 +46,7 @@ def build(human):
     spec = new_spec("swing")
     spec.option.gravity = np.array([0.0, 0.0, -9.81])
     rig = Rig(characters={CHARACTER: []}, props=["frame", "top_rod", "lower_rod"])
+    rig.curves = {name: (CHARACTER, f"sig_{name}") for name in ("knee", "knee_desired", "elbow", "elbow_desired")}
     _frame(spec, rig)
     lower = _rods(spec, rig)
     gains = _child(spec, rig, lower, human)

@@ -1,0 +1,126 @@
+"""Simulate <Task>: modal in a window (status-bar progress, Esc cancels and changes nothing), straight to
+the end under `bpy.app.background`. The scene is touched only once the simulation has finished, in one
+step, so one undo removes the whole bake.
+"""
+import time
+
+import bpy
+
+
+class SimulateTask:
+    bl_options = {"REGISTER", "UNDO"}
+    task = ""
+
+    def _runner(self, context):
+        from ..controllers.sim import Runner
+        from ..controllers.tasks import load
+        from ..addon.cli import frame_times_for
+
+        settings = getattr(context.scene.active_motion, self.task)
+        core = settings.to_core().resolved()
+        if not 0 < settings.fps <= 1000:
+            from ..controllers.errors import InputError
+
+            raise InputError("fps", settings.fps, "frames per second, 0 < F <= 1000")
+        scenario = load(self.task).scenario(core)
+        self.fps = settings.fps
+        return Runner(scenario, settings.trace_rate, frame_times_for(scenario.seconds, settings.fps))
+
+    def _start(self, context):
+        from ..controllers.errors import InputError
+
+        try:
+            self.runner = self._runner(context)
+        except InputError as e:
+            self.report({"ERROR"}, f"Simulate {self.task.capitalize()}: {e}")
+            return False
+        return True
+
+    def _finish(self, context):
+        from ..addon.bake import bake_result
+
+        if context.object is not None and context.object.mode != "OBJECT":
+            bpy.ops.object.mode_set(mode="OBJECT")
+        bake_result(self.runner.result(), self.fps, context.scene)
+        self.report({"INFO"}, f"Baked {self.task}: {self.runner.scn.seconds:g} s")
+
+    def execute(self, context):
+        from ..controllers.errors import SimulationError
+
+        if not self._start(context):
+            return {"CANCELLED"}
+        try:
+            self.runner.run()
+        except SimulationError as e:
+            self.report({"ERROR"}, f"Simulation failed: {e}")
+            return {"CANCELLED"}
+        self._finish(context)
+        return {"FINISHED"}
+
+    def invoke(self, context, event):
+        if bpy.app.background:
+            return self.execute(context)
+        if not self._start(context):
+            return {"CANCELLED"}
+        from ..addon import preferences
+
+        prefs = preferences.get(context)
+        self.tick = (prefs.tick_ms if prefs else 60) / 1000.0
+        wm = context.window_manager
+        self.timer = wm.event_timer_add(0.01, window=context.window)
+        wm.progress_begin(0, 100)
+        wm.modal_handler_add(self)
+        self._status(context, 0.0)
+        return {"RUNNING_MODAL"}
+
+    def modal(self, context, event):
+        from ..controllers.errors import SimulationError
+
+        if event.type == "ESC":
+            self._cleanup(context)
+            self.report({"WARNING"}, f"Simulate {self.task.capitalize()} cancelled; nothing changed")
+            return {"CANCELLED"}
+        if event.type != "TIMER":
+            return {"PASS_THROUGH"}
+        try:
+            fraction = self._work()
+        except SimulationError as e:
+            self._cleanup(context)
+            self.report({"ERROR"}, f"Simulation failed: {e}")
+            return {"CANCELLED"}
+        self._status(context, fraction)
+        if not self.runner.done:
+            return {"RUNNING_MODAL"}
+        self._cleanup(context)
+        self._finish(context)
+        return {"FINISHED"}
+
+    def _work(self):
+        start = time.perf_counter()
+        fraction = self.runner.fraction
+        while not self.runner.done and time.perf_counter() - start < self.tick:
+            fraction = self.runner.advance(200)
+        return fraction
+
+    def _status(self, context, fraction):
+        context.window_manager.progress_update(int(fraction * 100))
+        if context.workspace is not None:
+            context.workspace.status_text_set(
+                f"Simulating {self.task}: {fraction * 100:.0f}% (Esc to cancel)")
+
+    def _cleanup(self, context):
+        wm = context.window_manager
+        wm.event_timer_remove(self.timer)
+        wm.progress_end()
+        if context.workspace is not None:
+            context.workspace.status_text_set(None)
+
+
+class ACTIVE_MOTION_OT_simulate_swing(SimulateTask, bpy.types.Operator):
+    """Simulate the child pumping the swing and bake it into keyframed actions"""
+    bl_idname = "active_motion.simulate_swing"
+    bl_label = "Simulate Swing"
+    task = "swing"
+
+
+CLASSES = [ACTIVE_MOTION_OT_simulate_swing]

@@ -13,83 +13,88 @@ import mujoco
 import numpy as np
 
 from ..controllers import __version__
-from . import keyframes, rig as rigs, stage
-
-
-def frames_to_matrices(xpos, xquat):
-    """(N, 4, 4) world matrices from positions (N, 3) and MuJoCo quaternions (N, 4)."""
-    n = len(xpos)
-    out = np.zeros((n, 4, 4))
-    flat = np.zeros(9)
-    for i in range(n):
-        mujoco.mju_quat2Mat(flat, xquat[i])
-        out[i, :3, :3] = flat.reshape(3, 3)
-    out[:, :3, 3] = xpos
-    out[:, 3, 3] = 1.0
-    return out
+from . import keyframes, poses, rig as rigs, stage
 
 
 def matrices_to_channels(mats):
     """(location (N, 3), continuous quaternions (N, 4)) of 4x4 matrices."""
-    quats = np.zeros((len(mats), 4))
-    for i, m in enumerate(mats):
-        mujoco.mju_mat2Quat(quats[i], np.ascontiguousarray(m[:3, :3]).reshape(9))
-    return mats[:, :3, 3].copy(), keyframes.continuous(quats)
+    return mats[:, :3, 3].copy(), keyframes.continuous(poses.mat_to_quat(mats[:, :3, :3]))
+
+
+class Plan:
+    """What a bake needs from a result: every baked body's world frames at the frames, and the tree."""
+
+    def __init__(self, result, frame_start):
+        scn, model = result.scenario, result.scenario.model
+        self.result, self.rig, self.task = result, scn.rig, scn.task
+        names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, i) for i in range(model.nbody)]
+        baked = set(self.rig.props).union(*self.rig.characters.values())
+        self.world = {b: poses.matrices(result.frames.xpos[:, i], result.frames.xquat[:, i])
+                      for i, b in enumerate(names) if b in baked}
+        self.parents = {b: names[model.body_parentid[i]] for i, b in enumerate(names)}
+        self.frames = np.arange(result.frames.count, dtype=float) + frame_start
+        self.arrays = result.trace.arrays()
 
 
 def bake_result(result, fps, scene=None):
     """Write `result` (sim.Result with frames) into `scene`; returns the created objects by name."""
     scene = scene or bpy.context.scene
-    scn, model = result.scenario, result.scenario.model
-    rig = scn.rig
-    coll = rigs.collection_for(scn.task, scene)
+    plan = Plan(result, 1)
+    coll = rigs.collection_for(plan.task, scene)
     rigs.clear(coll)
-    body_id = {mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, i): i for i in range(model.nbody)}
-    frames = np.arange(result.frames.count, dtype=float) + scene.frame_start
-    world = {b: frames_to_matrices(result.frames.xpos[:, i], result.frames.xquat[:, i])
-             for b, i in body_id.items() if b in rig.props or any(b in v for v in rig.characters.values())}
-    parents = {b: mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, model.body_parentid[i])
-               for b, i in body_id.items()}
-    made = {}
-    for name, bones in rig.characters.items():
-        made[name] = _bake_character(coll, name, rig, bones, parents, world, frames, result)
-    for body in rig.props:
-        ob = rigs.build_prop(coll, rig, body)
-        loc, quat = matrices_to_channels(world[body])
-        keyframes.write_transform(keyframes.new_action(ob, f"AM {body}"), "", body, frames, loc, quat)
-        made[body] = ob
+    made = build_objects(coll, plan)
+    write_actions(made, plan)
     _scene_settings(scene, result, fps)
-    stage.ensure(scene, scn.task)
+    stage.ensure(scene, plan.task)
     return made
 
 
-def _bake_character(coll, name, rig, bones, parents, world, frames, result):
-    rest = {b: world[b][0] for b in bones}
-    ob = rigs.build_armature(coll, name, rig, bones, parents, rest)
-    add = keyframes.new_action(ob, f"AM {name}")
-    rest_bone = {b: rigs.rest_bone(rig, b, rest) for b in bones}
+def build_objects(coll, plan):
+    """Armatures (rest pose: the first frame) and prop objects, empty of animation."""
+    rig, made = plan.rig, {}
+    for name, bones in rig.characters.items():
+        rest = {b: plan.world[b][0] for b in bones}
+        ob = rigs.build_armature(coll, name, rig, bones, plan.parents, rest)
+        meta = plan.result.meta
+        ob["active_motion"] = json.dumps({"task": meta["task"], "params": meta["params"], "seed": meta["seed"],
+                                          "version": __version__}, sort_keys=True)
+        made[name] = ob
+    for body in rig.props:
+        made[body] = rigs.build_prop(coll, rig, body)
+    return made
+
+
+def write_actions(made, plan):
+    """One named action per rig and per prop, every channel written in bulk."""
+    rig = plan.rig
+    for name, bones in rig.characters.items():
+        add = keyframes.new_action(made[name], f"AM {name}")
+        for b, local in bone_channels(plan, bones):
+            keyframes.write_transform(add, f'pose.bones["{b}"].', b, plan.frames, *matrices_to_channels(local))
+        _set_point_curves(made[name], add, rig, name, plan.frames, plan.result.frames.times, plan.arrays)
+    for body in rig.props:
+        add = keyframes.new_action(made[body], f"AM {body}")
+        keyframes.write_transform(add, "", body, plan.frames, *matrices_to_channels(plan.world[body]))
+
+
+def bone_channels(plan, bones):
+    """(bone, local 4x4 per frame): each bone's pose relative to its rest and its parent's pose."""
+    rig, world = plan.rig, plan.world
+    offset = {b: np.eye(4) for b in bones}
     for b in bones:
-        posed = world[b].copy()
-        posed[:, :3, :3] = posed[:, :3, :3] @ rigs.bone_offset(rig, b)
-        p = parents.get(b)
+        offset[b][:3, :3] = rigs.bone_offset(rig, b)
+    posed = {b: world[b] @ offset[b] for b in bones}
+    rest = {b: posed[b][0] for b in bones}
+    for b in bones:
+        p = plan.parents.get(b)
         if p in bones:
-            parent_posed = world[p].copy()
-            parent_posed[:, :3, :3] = parent_posed[:, :3, :3] @ rigs.bone_offset(rig, p)
-            local = np.linalg.inv(rest_bone[b]) @ rest_bone[p] @ np.linalg.inv(parent_posed) @ posed
+            yield b, poses.rigid_inverse(rest[b]) @ rest[p] @ poses.rigid_inverse(posed[p]) @ posed[b]
         else:
-            local = np.linalg.inv(rest_bone[b]) @ posed
-        loc, quat = matrices_to_channels(local)
-        keyframes.write_transform(add, f'pose.bones["{b}"].', b, frames, loc, quat)
-    _set_point_curves(ob, add, rig, name, frames, result)
-    ob["active_motion"] = json.dumps({"task": result.meta["task"], "params": result.meta["params"],
-                                      "seed": result.meta["seed"], "version": __version__}, sort_keys=True)
-    return ob
+            yield b, poses.rigid_inverse(rest[b]) @ posed[b]
 
 
-def _set_point_curves(ob, add, rig, character, frames, result):
+def _set_point_curves(ob, add, rig, character, frames, times, arrays):
     """Desired and actual joint angles (degrees) as custom-property curves, for the Graph Editor."""
-    arrays = result.trace.arrays()
-    times = result.frames.times
     for prop, (who, signal) in rig.curves.items():
         if who != character or signal not in arrays:
             continue

@@ -60,6 +60,7 @@ def _common(p, module):
     p.add_argument("--fps", type=_number(float), default=24.0, help="frames per second of the baked action")
     p.add_argument("--seed", type=_number(int), default=0, help="seed for every random choice")
     p.add_argument("--out", help="save the baked scene to this .blend")
+    p.add_argument("--scene", help="bake into a copy of this .blend (a sample scene) instead of an empty one")
     p.add_argument("--trace", help="write the trace (numpy .npz) here")
     p.add_argument("--trace-rate", type=_number(float), default=200.0, help="trace samples per second")
 
@@ -98,6 +99,10 @@ def check_outputs(args):
             raise InputError("--out", args.out, "the scene is a .blend file; end the path with .blend")
         check_writable(args.out, "--out")
         _need_bpy("--out")
+    if args.scene and not args.out:
+        raise InputError("--scene", args.scene, "a scene to bake into needs --out to save the result")
+    if args.scene and not (os.path.isfile(args.scene) and args.scene.endswith(".blend")):
+        raise InputError("--scene", args.scene, "an existing .blend file")
 
 
 def _need_bpy(option):
@@ -128,7 +133,7 @@ def bake(args):
     if args.out:
         from . import bake as blender_bake
 
-        blender_bake.bake_to_file(result, args.out, args.fps)
+        blender_bake.bake_to_file(result, args.out, args.fps, args.scene)
     if args.trace:
         write_npz(args.trace, trace_arrays(result))
     print(f"done: {args.task}, {scenario.seconds:g} s" + (f", scene {args.out}" if args.out else "")

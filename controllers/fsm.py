@@ -29,6 +29,8 @@ class Machine:
     transitions: list
     initial: str
     current: str = field(init=False)
+    names: list = field(init=False)
+    index: int = field(init=False)
     changes: list = field(default_factory=list, init=False)
 
     def __post_init__(self):
@@ -42,15 +44,9 @@ class Machine:
             raise ValueError(f"machine {self.name}: unknown initial state {self.initial}")
         self._by_name = {s.name: s for s in self.states}
         self._out = {n: [tr for tr in self.transitions if tr.source == n] for n in names}
+        self.names = names
         self.current = self.initial
-
-    @property
-    def names(self):
-        return [s.name for s in self.states]
-
-    @property
-    def index(self):
-        return self.names.index(self.current)
+        self.index = names.index(self.initial)
 
     @property
     def state(self):
@@ -70,3 +66,4 @@ class Machine:
             raise ValueError(f"machine {self.name}: unknown state {name}")
         self.changes.append((t, self.current, name))
         self.current = name
+        self.index = self.names.index(name)

@@ -76,13 +76,15 @@ class Runner:
         self.rate = 1.0 / (k_trace * dt)
         trace_steps = np.arange(0, self.total + 1, k_trace)
         ctrl = scenario.controller
-        self.trace = TraceRecorder(m, d, trace_steps, ctrl.signal_shapes, ctrl.machines)
+        live = {k: v for k, v in ctrl.signal_shapes.items() if k not in getattr(ctrl, "derived_signals", ())}
+        self.trace = TraceRecorder(m, d, trace_steps, live, ctrl.machines)
+        self.trace.derive = getattr(ctrl, "derive", None)
         frame_times = np.asarray([t for t in frame_times if t <= self.total * dt + 1e-9], dtype=float)
         self.frames = FrameSampler(m, d, frame_times)
         self._schedule(np.arange(0, self.total, k_ctrl), trace_steps, self.frames.steps())
         self.step = 0
         self.cursor = 0
-        self._warned = [0] * len(WARNINGS)
+        self._warnings = d.warning
 
     def _schedule(self, ctrl_steps, trace_steps, frame_steps):
         frame_steps = frame_steps[frame_steps <= self.total]
@@ -124,13 +126,16 @@ class Runner:
         return self.fraction
 
     def _check_warnings(self):
-        w = self.scn.data.warning
-        for i, kind in enumerate(WARNINGS):
-            n = w[kind].number
-            if n != self._warned[i]:
-                self._warned[i] = n
-                raise SimulationError(f"MuJoCo warning {kind.name} at t={self.scn.data.time:.4f}s "
-                                      f"(info {w[kind].lastinfo}): the simulation is unstable")
+        """MuJoCo counts its warnings (bad qpos/qvel/qacc, full constraint buffers...); any is an error.
+
+        MuJoCo's own checks find non-finite positions, velocities and accelerations every step (and
+        reset the state), so a diverging simulation always arrives here as a warning.
+        """
+        counts = self._warnings.number
+        if counts.any():
+            kind = WARNINGS[int(counts.argmax())]
+            raise SimulationError(f"MuJoCo warning {kind.name} at t={self.scn.data.time:.4f}s "
+                                  f"(info {self._warnings[kind].lastinfo}): the simulation is unstable")
 
     def run(self, progress=None, every=0.02):
         """Run to the end, calling `progress(fraction)` every `every` of the clip."""
@@ -142,6 +147,9 @@ class Runner:
         return self.result()
 
     def result(self):
+        n = self.trace.count
+        if not all(np.isfinite(a[:n]).all() for a in (self.trace.qpos, self.trace.qvel)):
+            raise SimulationError("the simulation produced a non-finite state")
         scn, m = self.scn, self.scn.model
         ctrl = scn.controller
         meta = {

@@ -31,7 +31,9 @@ class TraceRecorder:
         self.act_force = np.empty((n, model.nu))
         self.xpos = np.empty((n, model.nbody, 3))
         self.xquat = np.empty((n, model.nbody, 4))
+        self.ctrl = np.empty((n, model.nu))
         self.signals = {name: np.empty((n, *shape)) for name, shape in signal_shapes.items()}
+        self.derive = None   # optional: controller.derive(arrays) -> signals computed after the run
         self.machines = machines
         self.states = {m.name: np.empty(n, dtype=np.int32) for m in machines}
         self.count = 0
@@ -43,22 +45,22 @@ class TraceRecorder:
         self.act_force[i] = d.actuator_force
         self.xpos[i] = d.xpos
         self.xquat[i] = d.xquat
+        self.ctrl[i] = d.ctrl
         for name, value in signals().items():
             self.signals[name][i] = value
         for m in self.machines:
             self.states[m.name][i] = m.index
         self.count += 1
-        if not np.isfinite(d.qpos).all() or not np.isfinite(d.qvel).all():
-            from .errors import SimulationError
-
-            raise SimulationError(f"non-finite state at t={d.time:.4f}s: the simulation diverged")
 
     def arrays(self):
         out = {"t": self.t, "qpos": self.qpos, "qvel": self.qvel, "act_force": self.act_force,
                "xpos": self.xpos, "xquat": self.xquat}
         out.update({f"state_{k}": v for k, v in self.states.items()})
         out.update(self.signals)
-        return {k: v[: self.count] for k, v in out.items()}
+        out = {k: v[: self.count] for k, v in out.items()}
+        if self.derive is not None:
+            out.update(self.derive(dict(out, ctrl=self.ctrl[: self.count])))
+        return out
 
 
 class FrameSampler:

@@ -10,6 +10,7 @@ from ..errors import InputError
 from ..kinematics import close_loop
 from ..sim import Scenario
 from . import schedule as sched
+from .common import check_range, check_seconds
 from . import swing_model
 from .swing_control import POSTURES_DEG, SwingController
 
@@ -35,15 +36,9 @@ class Settings:
         if not (math.isfinite(self.start_angle) and -80 < self.start_angle < 80):
             raise InputError("--start-angle", self.start_angle, "degrees strictly between -80 and 80")
         bodies.check_human(self.height, self.mass, "child")
-        if not (math.isfinite(self.variation) and 0 <= self.variation <= 1):
-            raise InputError("--variation", self.variation, "a number from 0 (none) to 1")
+        check_range("--variation", self.variation, 0, 1, "a number from 0 (none) to 1")
         return Settings(seconds, sched.to_text(plan), float(self.start_angle), float(self.height),
                         float(self.mass), float(self.variation), int(self.seed))
-
-
-def check_seconds(seconds):
-    if not (isinstance(seconds, (int, float)) and math.isfinite(seconds) and 0 < seconds <= 3600):
-        raise InputError("--seconds", seconds, "a clip length in seconds, 0 < S <= 3600")
 
 
 OPTIONS = [

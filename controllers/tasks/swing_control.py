@@ -18,6 +18,8 @@ ANTICIPATE = 0.85
 #: (at release, and at each lean), which reverses its measured velocity for a few steps and would
 #: otherwise pass for the extreme; the lean itself comes about 0.3 s after the bottom
 MIN_DWELL = 0.15
+#: the same hold after the release from rest, where the first pose change jerks the body hardest
+START_DWELL = 0.5
 POSTURES_DEG = {
     # joint set points in degrees, flexion positive; the shoulder is solved so the hands reach the rope
     "lean_back": {"waist": -20.0, "hip": 70.0, "knee": 0.0, "ankle": -35.0, "elbow": 25.0, "wrist": 0.0},
@@ -42,7 +44,7 @@ class SwingController:
         self.amp = {"front": None, "back": None}
         self.phi_prev = None
         self.obs = {"phi": 0.0, "phidot": 0.0, "in_state": 0.0, "command": "pump"}
-        self._since = 0.0  # when the current state was entered
+        self._since, self._dwell = 0.0, MIN_DWELL  # when the current state was entered, its hold
         self.events = []
         self.machine = self._machine()
         self.machines = [self.machine]
@@ -54,10 +56,10 @@ class SwingController:
         back = lambda: ANTICIPATE * self.amp["back"] if self.amp["back"] else np.inf
         pump = [
             Transition("behind_forward", "ahead_forward", lambda o: o["phi"] > 0, "passes the bottom"),
-            Transition("ahead_forward", "ahead_backward", lambda o: o["in_state"] > MIN_DWELL and (o["phidot"] < 0 or o["phi"] > front()),
+            Transition("ahead_forward", "ahead_backward", lambda o: o["in_state"] > self._dwell and (o["phidot"] < 0 or o["phi"] > front()),
                        "nears the front extreme"),
             Transition("ahead_backward", "behind_backward", lambda o: o["phi"] < 0, "passes the bottom"),
-            Transition("behind_backward", "behind_forward", lambda o: o["in_state"] > MIN_DWELL and (o["phidot"] > 0 or o["phi"] < -back()),
+            Transition("behind_backward", "behind_forward", lambda o: o["in_state"] > self._dwell and (o["phidot"] > 0 or o["phi"] < -back()),
                        "nears the back extreme"),
         ]
         to_coast = [Transition(p, "coast", lambda o: o["command"] == "coast", "user: coast") for p in PHASES]
@@ -78,6 +80,7 @@ class SwingController:
         """Enter the phase the swing starts in, released from rest at `start_angle`."""
         phase = "ahead_backward" if start_angle > 0 else "behind_forward"
         self.machine.force(phase, 0.0)
+        self._dwell = START_DWELL
         self._apply(self.machine.state)
 
     def _observe(self, t):
@@ -125,7 +128,7 @@ class SwingController:
             self.amp["front"], self._peak = getattr(self, "_peak", None), 0.0
         if before == "behind_forward" and new.name == "ahead_forward":
             self.amp["back"], self._trough = getattr(self, "_trough", None), 0.0
-        self._since = t
+        self._since, self._dwell = t, MIN_DWELL
         self.events.append({"t": round(t, 6), "kind": "state", "machine": "pump", "from": before, "to": new.name})
         self._apply(new)
 
@@ -138,10 +141,16 @@ class SwingController:
             target = {k: v + j for (k, v), j in zip(target.items(), jitter)}
         self.servos.apply(target)
 
-    def signals(self):
-        d, q, a = self.data, self.q, self.a
-        return {"sig_swing_angle": d.qpos[q["swing_pivot"]], "sig_knee": d.qpos[q["knee"]],
-                "sig_knee_desired": d.ctrl[a["knee"]], "sig_elbow": d.qpos[q["elbow"]],
-                "sig_elbow_desired": d.ctrl[a["elbow"]],
-                "sig_command": 1.0 if self.obs["command"] == "pump" else 0.0}
+    derived_signals = ("sig_swing_angle", "sig_knee", "sig_knee_desired", "sig_elbow", "sig_elbow_desired",
+                       "sig_command")
 
+    def signals(self):
+        return {}
+
+    def derive(self, arrays):
+        """The figure 5 signals, computed from the recorded state after the run (cheaper than per sample)."""
+        q, a, qpos, ctrl = self.q, self.a, arrays["qpos"], arrays["ctrl"]
+        pumping = np.array([command_at(self.schedule, t) == "pump" for t in arrays["t"]], dtype=float)
+        return {"sig_swing_angle": qpos[:, q["swing_pivot"]], "sig_knee": qpos[:, q["knee"]],
+                "sig_knee_desired": ctrl[:, a["knee"]], "sig_elbow": qpos[:, q["elbow"]],
+                "sig_elbow_desired": ctrl[:, a["elbow"]], "sig_command": pumping}

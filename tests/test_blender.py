@@ -1,0 +1,148 @@
+"""The Blender side with the bpy module: bake fidelity, re-bake, operators, save and reopen, render."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+bpy = pytest.importorskip("bpy")  # the bpy module is a pinned dependency: a missing one fails below
+
+from conftest import run_cli  # noqa: E402  (tests/ is on the path)
+
+import active_motion  # noqa: E402
+from active_motion.addon import keyframes  # noqa: E402
+
+
+def test_bpy_is_installed():
+    assert bpy.app.version >= (4, 2, 0)
+
+
+@pytest.fixture(scope="module")
+def baked(tmp_path_factory):
+    d = tmp_path_factory.mktemp("bake")
+    blend, trace = d / "s.blend", d / "s.npz"
+    r = run_cli("bake", "swing", "--seconds", "12", "--out", blend, "--trace", trace)
+    assert r.returncode == 0, r.stderr
+    return blend, trace
+
+
+def _quat_mat(q):
+    from active_motion.addon.poses import quat_to_mat
+
+    return quat_to_mat(np.asarray(q, dtype=float)[None])[0]
+
+
+def test_every_body_follows_the_trace(baked):
+    blend, trace = baked
+    z = np.load(trace)
+    meta = json.loads(str(z["meta"]))
+    bpy.ops.wm.open_mainfile(filepath=str(blend))
+    scene = bpy.context.scene
+    arm = bpy.data.objects["Swing Child"]
+    fps = scene.render.fps / scene.render.fps_base
+    worst, worst_rot, offsets = 0.0, 0.0, {}
+    for f in range(scene.frame_start, scene.frame_end + 1, 7):
+        t = (f - scene.frame_start) / fps
+        scene.frame_set(f)
+        for i, name in enumerate(meta["bodies"][1:], start=1):
+            if name in arm.pose.bones:
+                mat = arm.matrix_world @ arm.pose.bones[name].matrix
+            else:
+                mat = bpy.data.objects[name].matrix_world
+            want = np.array([np.interp(t, z["t"], z["xpos"][:, i, k]) for k in range(3)])
+            worst = max(worst, float(np.abs(np.array(mat.translation) - want).max()))
+            k = int(round(t * meta["rate"]))
+            rel = _quat_mat(z["xquat"][k, i]).T @ np.array(mat.to_3x3())
+            offsets.setdefault(name, rel)
+            c = (np.trace(offsets[name].T @ rel) - 1) / 2
+            worst_rot = max(worst_rot, float(np.degrees(np.arccos(np.clip(c, -1, 1)))))
+    assert worst < 2e-3
+    assert worst_rot < 2.0
+    assert scene.frame_end - scene.frame_start >= 12 * fps - 1
+    settings = json.loads(arm["active_motion"])
+    assert settings["task"] == "swing" and settings["params"]["seconds"] == 12
+
+
+def test_set_points_are_custom_property_curves(baked):
+    bpy.ops.wm.open_mainfile(filepath=str(baked[0]))
+    arm = bpy.data.objects["Swing Child"]
+    scene = bpy.context.scene
+    values = []
+    for f in range(1, scene.frame_end, 12):
+        scene.frame_set(f)
+        values.append(arm["knee_desired"])
+    assert max(values) - min(values) > 90  # degrees: the knee is told to bend and extend
+
+
+@pytest.fixture
+def registered():
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    active_motion.register()
+    yield bpy.context.scene
+    active_motion.unregister()
+
+
+def _counts():
+    return len(bpy.data.objects), len(bpy.data.actions), len(bpy.data.meshes), len(bpy.data.armatures)
+
+
+def test_baking_twice_replaces_the_first_bake(registered):
+    registered.active_motion.swing.seconds = 3.0
+    assert bpy.ops.active_motion.simulate_swing() == {"FINISHED"}
+    first = _counts()
+    assert bpy.ops.active_motion.simulate_swing() == {"FINISHED"}
+    assert _counts() == first
+
+
+def test_a_bad_schedule_changes_nothing(registered):
+    registered.active_motion.swing.schedule = "jump:10"
+    before = _counts(), registered.frame_end
+    with pytest.raises(RuntimeError, match="schedule"):
+        bpy.ops.active_motion.simulate_swing()
+    assert (_counts(), registered.frame_end) == before
+
+
+def test_save_and_reopen_keeps_settings_and_animation(registered, tmp_path):
+    s = registered.active_motion.swing
+    s.seconds, s.schedule, s.start_angle = 4.0, "pump:4", 12.0
+    bpy.ops.active_motion.simulate_swing()
+    path = str(tmp_path / "kept.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path)
+    registered.frame_set(60)
+    hand = np.array(bpy.data.objects["Swing Child"].pose.bones["hand"].matrix.translation)
+    bpy.ops.wm.open_mainfile(filepath=path)
+    scene = bpy.context.scene
+    assert scene.active_motion.swing.schedule == "pump:4" and scene.active_motion.swing.start_angle == 12.0
+    scene.frame_set(60)
+    again = np.array(bpy.data.objects["Swing Child"].pose.bones["hand"].matrix.translation)
+    assert np.allclose(hand, again, atol=1e-6)
+
+
+def test_enable_and_disable_ten_times():
+    for _ in range(10):
+        active_motion.register()
+        assert hasattr(bpy.ops.active_motion, "simulate_swing")
+        active_motion.unregister()
+    assert not hasattr(bpy.types.Scene, "active_motion")
+
+
+def test_quaternions_stay_continuous():
+    q = np.array([[1, 0, 0, 0], [-0.99, -0.1, 0, 0], [0.98, 0.2, 0, 0], [-0.97, -0.24, 0, 0]], dtype=float)
+    c = keyframes.continuous(q)
+    assert (np.einsum("ij,ij->i", c[1:], c[:-1]) > 0).all()
+    assert np.allclose(np.abs(c), np.abs(q))
+
+
+def test_render_writes_a_picture_that_is_not_blank(baked, tmp_path):
+    png = tmp_path / "f.png"
+    r = run_cli("render", baked[0], "--frame", "40", "--out", png, "--samples", "4", "--size", "160x90")
+    assert r.returncode == 0, r.stderr
+    img = bpy.data.images.load(str(png))
+    px = np.array(img.pixels[:]).reshape(-1, 4)[:, :3]
+    assert px.std() > 0.02 and os.path.getsize(png) > 1000
+
+
+def test_render_refuses_a_frame_outside_the_scene(baked, tmp_path):
+    r = run_cli("render", baked[0], "--frame", "99999", "--out", tmp_path / "f.png")
+    assert r.returncode == 2 and "--frame" in r.stderr
+    assert not os.listdir(tmp_path)

@@ -9,7 +9,6 @@ import os
 import tempfile
 
 import bpy
-import mujoco
 import numpy as np
 
 from ..controllers import __version__
@@ -25,13 +24,14 @@ class Plan:
     """What a bake needs from a result: every baked body's world frames at the frames, and the tree."""
 
     def __init__(self, result, frame_start):
-        scn, model = result.scenario, result.scenario.model
+        scn = result.scenario
         self.result, self.rig, self.task = result, scn.rig, scn.task
-        names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, i) for i in range(model.nbody)]
+        names = result.meta["bodies"]
         baked = set(self.rig.props).union(*self.rig.characters.values())
-        self.world = {b: poses.matrices(result.frames.xpos[:, i], result.frames.xquat[:, i])
+        n = result.frames.count
+        self.world = {b: poses.matrices(result.frames.xpos[:n, i], result.frames.xquat[:n, i])
                       for i, b in enumerate(names) if b in baked}
-        self.parents = {b: names[model.body_parentid[i]] for i, b in enumerate(names)}
+        self.parents = {b: names[result.body_parents[i]] for i, b in enumerate(names)}
         self.frames = np.arange(result.frames.count, dtype=float) + frame_start
         self.arrays = result.trace.arrays()
 

@@ -27,11 +27,10 @@ class SwingSettings(CommonSettings, bpy.types.PropertyGroup):
     variation: FloatProperty(name="Variation", description="Seeded variation of the postures from one pump "
                              "to the next (0 none, 1 most)", default=0.0, min=0.0, max=1.0)
 
-    def to_core(self):
-        from ..controllers.tasks import swing
-
-        return swing.Settings(seconds=self.seconds, schedule=self.schedule, start_angle=self.start_angle,
-                              height=self.height, mass=self.mass, variation=self.variation, seed=self.seed)
+    def core_fields(self):
+        """The core's Settings fields (a plain dict: the core may run in another process)."""
+        return {"seconds": self.seconds, "schedule": self.schedule, "start_angle": self.start_angle,
+                "height": self.height, "mass": self.mass, "variation": self.variation, "seed": self.seed}
 
 
 class ActiveMotionSettings(bpy.types.PropertyGroup):

@@ -33,7 +33,7 @@ def material(name):
     if mat is None:
         mat = bpy.data.materials.new(f"AM {name}")
         mat.diffuse_color = (*MATERIALS.get(name, (0.7, 0.7, 0.7)), 1.0)
-        mat.use_nodes = True
+        use_nodes(mat)
         bsdf = mat.node_tree.nodes.get("Principled BSDF")
         if bsdf is not None:
             bsdf.inputs["Base Color"].default_value = mat.diffuse_color
@@ -127,3 +127,9 @@ def build_prop(coll, rig, body):
     coll.objects.link(ob)
     ob.rotation_mode = "QUATERNION"
     return ob
+
+
+def use_nodes(idblock):
+    """Blender before 5.0 needs node trees switched on; from 5.0 they always are (and the flag is deprecated)."""
+    if bpy.app.version < (5, 0, 0):
+        idblock.use_nodes = True

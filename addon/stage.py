@@ -5,6 +5,8 @@ Added only where the scene has no camera yet, so a sample scene's own staging is
 import bpy
 from mathutils import Vector
 
+from .rig import use_nodes
+
 #: task: (the point looked at, camera distance along -y, camera height)
 FRAMING = {"swing": ((0.0, 0.0, 1.35), 7.5, 1.6), "seesaw": ((0.0, 0.0, 0.7), 7.0, 1.4),
            "juggle": ((0.0, 0.0, 1.3), 4.5, 1.5), "unicycle": ((1.5, 0.0, 0.9), 8.0, 1.2)}
@@ -35,7 +37,7 @@ def _ground(scene):
     mesh.from_pydata([(-s, -s, 0), (s, -s, 0), (s, s, 0), (-s, s, 0)], [], [(0, 1, 2, 3)])
     mat = bpy.data.materials.new("AM Ground")
     mat.diffuse_color = (0.35, 0.45, 0.3, 1.0)
-    mat.use_nodes = True
+    use_nodes(mat)
     bsdf = mat.node_tree.nodes.get("Principled BSDF")
     if bsdf is not None:
         bsdf.inputs["Base Color"].default_value = mat.diffuse_color
@@ -46,8 +48,9 @@ def _ground(scene):
 def _world(scene):
     if scene.world is None:
         scene.world = bpy.data.worlds.new("AM Sky")
-    scene.world.use_nodes = True
+    use_nodes(scene.world)
     bg = scene.world.node_tree.nodes.get("Background")
     if bg is not None:
         bg.inputs["Color"].default_value = (0.55, 0.7, 0.9, 1.0)
         bg.inputs["Strength"].default_value = 0.8
+

@@ -41,6 +41,7 @@ class Result:
     frames: FrameSampler
     events: list
     scenario: Scenario
+    body_parents: list = None
 
 
 def steps_per(period, dt, what):
@@ -160,7 +161,8 @@ class Runner:
             "signals": sorted(ctrl.signal_shapes), "states": {mc.name: mc.names for mc in ctrl.machines},
         }
         meta.update(scn.extra_meta)
-        return Result(meta, scn.spec.to_xml(), self.trace, self.frames, list(ctrl.events), scn)
+        parents = [int(p) for p in m.body_parentid]
+        return Result(meta, scn.spec.to_xml(), self.trace, self.frames, list(ctrl.events), scn, parents)
 
 
 def simulate(scenario, trace_rate=200.0, frame_times=(), progress=None):

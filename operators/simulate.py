@@ -12,19 +12,24 @@ class SimulateTask:
     task = ""
 
     def _runner(self, context):
-        from ..controllers.sim import Runner
-        from ..controllers.tasks import load
+        from ..addon import remote
         from ..addon.cli import frame_times_for
+        from ..controllers.errors import InputError
 
         settings = getattr(context.scene.active_motion, self.task)
-        core = settings.to_core().resolved()
         if not 0 < settings.fps <= 1000:
-            from ..controllers.errors import InputError
-
             raise InputError("fps", settings.fps, "frames per second, 0 < F <= 1000")
-        scenario = load(self.task).scenario(core)
         self.fps = settings.fps
-        return Runner(scenario, settings.trace_rate, frame_times_for(scenario.seconds, settings.fps))
+        fields = settings.core_fields()
+        frames = frame_times_for(settings.seconds, settings.fps)
+        if not remote.in_process_ok():
+            return remote.SubprocessRunner(self.task, fields, settings.trace_rate, frames, settings.seconds)
+        from ..controllers.sim import Runner
+        from ..controllers.tasks import load
+
+        module = load(self.task)
+        scenario = module.scenario(module.Settings(**fields).resolved())
+        return Runner(scenario, settings.trace_rate, frames)
 
     def _start(self, context):
         from ..controllers.errors import InputError
@@ -39,9 +44,10 @@ class SimulateTask:
     def _finish(self, context):
         from ..addon.bake import bake_result
 
+        result = self.runner.result()   # a subprocess's bad input or failure raises here, before any change
         if context.object is not None and context.object.mode != "OBJECT":
             bpy.ops.object.mode_set(mode="OBJECT")
-        bake_result(self.runner.result(), self.fps, context.scene)
+        bake_result(result, self.fps, context.scene)
         self.report({"INFO"}, f"Baked {self.task}: {self.runner.scn.seconds:g} s")
 
     def execute(self, context):
@@ -50,11 +56,23 @@ class SimulateTask:
         if not self._start(context):
             return {"CANCELLED"}
         try:
-            self.runner.run()
+            self.runner.advance()
         except SimulationError as e:
             self.report({"ERROR"}, f"Simulation failed: {e}")
             return {"CANCELLED"}
-        self._finish(context)
+        return self._end(context)
+
+    def _end(self, context):
+        from ..controllers.errors import InputError, SimulationError
+
+        try:
+            self._finish(context)
+        except InputError as e:
+            self.report({"ERROR"}, f"Simulate {self.task.capitalize()}: {e}")
+            return {"CANCELLED"}
+        except SimulationError as e:
+            self.report({"ERROR"}, f"Simulation failed: {e}")
+            return {"CANCELLED"}
         return {"FINISHED"}
 
     def invoke(self, context, event):
@@ -78,6 +96,8 @@ class SimulateTask:
 
         if event.type == "ESC":
             self._cleanup(context)
+            if hasattr(self.runner, "cancel"):
+                self.runner.cancel()
             self.report({"WARNING"}, f"Simulate {self.task.capitalize()} cancelled; nothing changed")
             return {"CANCELLED"}
         if event.type != "TIMER":
@@ -92,8 +112,7 @@ class SimulateTask:
         if not self.runner.done:
             return {"RUNNING_MODAL"}
         self._cleanup(context)
-        self._finish(context)
-        return {"FINISHED"}
+        return self._end(context)
 
     def _work(self):
         start = time.perf_counter()

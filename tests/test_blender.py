@@ -146,3 +146,23 @@ def test_render_refuses_a_frame_outside_the_scene(baked, tmp_path):
     r = run_cli("render", baked[0], "--frame", "99999", "--out", tmp_path / "f.png")
     assert r.returncode == 2 and "--frame" in r.stderr
     assert not os.listdir(tmp_path)
+
+
+def test_the_subprocess_fallback_bakes_the_same_motion(registered, monkeypatch):
+    """Blender on Windows may fail `import mujoco`: then the simulation runs in a child Python."""
+    s = registered.active_motion.swing
+    s.seconds, s.schedule = 3.0, "pump:3"
+    assert bpy.ops.active_motion.simulate_swing() == {"FINISHED"}
+    registered.frame_set(50)
+    here = np.array(bpy.data.objects["Swing Child"].pose.bones["hand"].matrix.translation)
+    monkeypatch.setenv("ACTIVE_MOTION_SUBPROCESS", "1")
+    from active_motion.addon import remote
+
+    assert not remote.in_process_ok()
+    assert bpy.ops.active_motion.simulate_swing() == {"FINISHED"}
+    registered.frame_set(50)
+    there = np.array(bpy.data.objects["Swing Child"].pose.bones["hand"].matrix.translation)
+    assert np.allclose(here, there, atol=1e-9)
+    s.schedule = "jump:1"
+    with pytest.raises(RuntimeError, match="schedule"):
+        bpy.ops.active_motion.simulate_swing()

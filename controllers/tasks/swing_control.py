@@ -5,7 +5,9 @@ the arms pull the body toward the lower rod and the legs bend. The states behind
 ahead-backward share the laws of their neighbours and only stop false transitions near the bottom.
 The swing's phase is read from the line between the pivot and the whole system's centre of mass, a clean
 signal (the top rod whips against the lower rod). Each lean is started a little before the extreme,
-once the angle passes `ANTICIPATE` of the last amplitude on that side. Coasting holds the last pose.
+once the angle passes `ANTICIPATE` of the last amplitude on that side; no state is left for an extreme
+within `MIN_DWELL` of entering it, nor within `START_DWELL` of the release. Coasting holds the last pose,
+and pumping resumes at once in the phase the swing is in.
 """
 import numpy as np
 
@@ -13,17 +15,25 @@ from ..fsm import Machine, State, Transition
 from ..servo import ServoBank
 from .schedule import command_at
 
-ANTICIPATE = 0.85
+#: lean once the swing passes this fraction of the last amplitude on that side; earlier than the notes'
+#: 0.9-0.95 because the servos take about 0.3 s to move the body, so the lean lands at the extreme
+ANTICIPATE = 0.65
 #: seconds a state is held before "nears the extreme" may fire: a pose change jerks the centre of mass
 #: (at release, and at each lean), which reverses its measured velocity for a few steps and would
 #: otherwise pass for the extreme; the lean itself comes about 0.3 s after the bottom
 MIN_DWELL = 0.15
 #: the same hold after the release from rest, where the first pose change jerks the body hardest
 START_DWELL = 0.5
+#: seconds over which a set point moves to the new posture, on a minimum-jerk path: a child swings its
+#: limbs over a good part of a second, not in a step (a stepped set point whips the light links at
+#: thousands of deg/s)
+RAMP = 0.6
 POSTURES_DEG = {
-    # joint set points in degrees, flexion positive; the shoulder is solved so the hands reach the rope
-    "lean_back": {"waist": -20.0, "hip": 70.0, "knee": 0.0, "ankle": -35.0, "elbow": 25.0, "wrist": 0.0},
-    "pull_in": {"waist": -10.0, "hip": 80.0, "knee": 130.0, "ankle": 0.0, "elbow": 150.0, "wrist": 10.0},
+    # joint set points in degrees, flexion positive; the shoulder is solved so the hands reach the rope.
+    # Wide but inside the range of motion (limits.ROM_DEG): lying back with the legs stretched up and the
+    # feet pointed, then sitting up, tucking the legs and pulling hard on the rope
+    "lean_back": {"waist": -17.0, "hip": 116.0, "knee": 13.0, "ankle": -43.0, "elbow": 9.0, "wrist": 0.0},
+    "pull_in": {"waist": 22.0, "hip": 75.0, "knee": 117.0, "ankle": -2.0, "elbow": 142.0, "wrist": 10.0},
 }
 PHASES = ("behind_forward", "ahead_forward", "ahead_backward", "behind_backward")
 LAW = {"behind_forward": "lean_back", "ahead_forward": "lean_back",
@@ -38,13 +48,15 @@ class SwingController:
         self.model, self.data, self.schedule = model, data, schedule
         self.postures, self.rng, self.variation, self.dt = postures, rng, variation, control_dt
         self.servos = ServoBank(model, data, list(postures["lean_back"]))
+        self._ids = np.array(list(self.servos.ids.values()))
+        self._ramp = None  # (start time, set points at the start, target set points)
         self.pivot = data.body("frame").xpos
         self.q = {n: model.jnt_qposadr[model.joint(n).id] for n in ("swing_pivot", "knee", "elbow")}
         self.a = {n: model.actuator(n).id for n in ("knee", "elbow")}
         self.amp = {"front": None, "back": None}
         self.phi_prev = None
-        self.obs = {"phi": 0.0, "phidot": 0.0, "in_state": 0.0, "command": "pump"}
-        self._since, self._dwell = 0.0, MIN_DWELL  # when the current state was entered, its hold
+        self.obs = {"phi": 0.0, "phidot": 0.0, "t": 0.0, "in_state": 0.0, "command": "pump"}
+        self._since = 0.0  # when the current state was entered
         self.events = []
         self.machine = self._machine()
         self.machines = [self.machine]
@@ -53,13 +65,14 @@ class SwingController:
         states = [State(p, LAW[p]) for p in PHASES] + [State("coast", None)]
         o = self.obs
         front = lambda: ANTICIPATE * self.amp["front"] if self.amp["front"] else np.inf
+        settled = lambda o: o["in_state"] > MIN_DWELL and o["t"] > START_DWELL
         back = lambda: ANTICIPATE * self.amp["back"] if self.amp["back"] else np.inf
         pump = [
             Transition("behind_forward", "ahead_forward", lambda o: o["phi"] > 0, "passes the bottom"),
-            Transition("ahead_forward", "ahead_backward", lambda o: o["in_state"] > self._dwell and (o["phidot"] < 0 or o["phi"] > front()),
+            Transition("ahead_forward", "ahead_backward", lambda o: settled(o) and (o["phidot"] < 0 or o["phi"] > front()),
                        "nears the front extreme"),
             Transition("ahead_backward", "behind_backward", lambda o: o["phi"] < 0, "passes the bottom"),
-            Transition("behind_backward", "behind_forward", lambda o: o["in_state"] > self._dwell and (o["phidot"] > 0 or o["phi"] < -back()),
+            Transition("behind_backward", "behind_forward", lambda o: settled(o) and (o["phidot"] > 0 or o["phi"] < -back()),
                        "nears the back extreme"),
         ]
         to_coast = [Transition(p, "coast", lambda o: o["command"] == "coast", "user: coast") for p in PHASES]
@@ -80,7 +93,6 @@ class SwingController:
         """Enter the phase the swing starts in, released from rest at `start_angle`."""
         phase = "ahead_backward" if start_angle > 0 else "behind_forward"
         self.machine.force(phase, 0.0)
-        self._dwell = START_DWELL
         self._apply(self.machine.state)
 
     def _observe(self, t):
@@ -92,7 +104,7 @@ class SwingController:
         self.phi_prev = phi
         o = self.obs
         o["phi"], o["phidot"], o["command"] = phi, phidot, command_at(self.schedule, t)
-        o["in_state"] = t - self._since
+        o["t"], o["in_state"] = t, t - self._since
         return o
 
     def _track_amplitude(self, o):
@@ -118,6 +130,7 @@ class SwingController:
             self._coast_side = None
 
     def control(self, t):
+        self._advance_ramp(t)
         o = self._observe(t)
         self._track_amplitude(o)
         before = self.machine.current
@@ -128,18 +141,30 @@ class SwingController:
             self.amp["front"], self._peak = getattr(self, "_peak", None), 0.0
         if before == "behind_forward" and new.name == "ahead_forward":
             self.amp["back"], self._trough = getattr(self, "_trough", None), 0.0
-        self._since, self._dwell = t, MIN_DWELL
+        self._since = t
         self.events.append({"t": round(t, 6), "kind": "state", "machine": "pump", "from": before, "to": new.name})
-        self._apply(new)
+        self._apply(new, t)
 
-    def _apply(self, state):
+    def _apply(self, state, t=0.0):
         if state.law is None:
             return
         target = dict(self.postures[state.law])
         if self.variation > 0:
             jitter = self.rng.normal(0.0, np.radians(3.0) * self.variation, len(target))
             target = {k: v + j for (k, v), j in zip(target.items(), jitter)}
-        self.servos.apply(target)
+        goal = np.array([target[name] for name in self.servos.ids])
+        self._ramp = (t, self.data.ctrl[self._ids].copy(), goal)
+        self._advance_ramp(t)
+
+    def _advance_ramp(self, t):
+        """Move the set points along the minimum-jerk path s^3 (10 - 15 s + 6 s^2) toward the posture."""
+        if self._ramp is None:
+            return
+        t0, begin, goal = self._ramp
+        s = min(max((t - t0) / RAMP, 0.0), 1.0)
+        self.data.ctrl[self._ids] = begin + (goal - begin) * (s ** 3 * (10.0 - 15.0 * s + 6.0 * s * s))
+        if s >= 1.0:
+            self._ramp = None
 
     derived_signals = ("sig_swing_angle", "sig_knee", "sig_knee_desired", "sig_elbow", "sig_elbow_desired",
                        "sig_command")

@@ -1,0 +1,108 @@
+"""The riders' controllers of figure 7: one state machine per rider, flight, compression and extension.
+
+Flight -> compression when the foot touches the ground, compression -> extension when the knee begins to
+extend, extension -> flight when the foot leaves the ground. In flight the leg moves to its touchdown
+posture on stiff servos; in compression the knee becomes a soft spring about its touchdown angle, which
+stores the plank's energy so the system bounces passively; in extension the spring's rest angle moves
+toward a straight knee by the rider's `extension` (0..1) times `KNEE_STROKE`, which adds energy to the
+bounce. The two machines never look at each other: they alternate because the plank does.
+"""
+import numpy as np
+
+from ..fsm import Machine, State, Transition
+from ..servo import Gains, ServoBank
+
+STATES = ("flight", "compression", "extension")
+LEG = ("hip", "knee", "ankle")
+#: N: the sole's normal force that counts as touching (the contact's spring is stretched by about 1 mm)
+TOUCH_FORCE = 1.0
+#: rad/s: knee extension speed that counts as "begins to extend" (noise on the spring is far below it)
+KNEE_TURN = 0.05
+#: s: the least time in compression: at the impact the knee servo's own set point first pulls the knee
+#: back a little before the plank's weight bends it, which is not the turn of the bounce
+MIN_COMPRESSION = 0.04
+#: rad: how far extension = 1 moves the knee spring's rest angle (toward straight)
+KNEE_STROKE = np.radians(60.0)
+
+
+class Rider:
+    """One rider's machine and the servos it drives; `prefix` is "L" or "R"."""
+
+    def __init__(self, model, data, prefix, posture, spring, extension, events):
+        self.prefix, self.data, self.posture, self.extension, self.events = prefix, data, posture, extension, events
+        self.spring = spring
+        names = [f"{prefix}_{j}" for j in posture]
+        self.servos = ServoBank(model, data, names)
+        knee = model.joint(f"{prefix}_knee")
+        self.knee_q, self.knee_v = int(model.jnt_qposadr[knee.id]), int(model.jnt_dofadr[knee.id])
+        self.touch = int(model.sensor_adr[model.sensor(f"{prefix}_touch").id])
+        actuator = model.actuator(f"{prefix}_knee").id
+        self.stiff = Gains(float(model.actuator_gainprm[actuator, 0]), float(-model.actuator_biasprm[actuator, 2]))
+        self.obs = {"touch": 0.0, "knee_v": 0.0, "in_state": 0.0}
+        self.since = 0.0
+        self.machine = Machine(f"rider_{'left' if prefix == 'L' else 'right'}", [State(s, s) for s in STATES],
+                               self._transitions(), initial="flight")
+
+    @staticmethod
+    def _transitions():
+        return [
+            Transition("flight", "compression", lambda o: o["touch"] > TOUCH_FORCE, "the foot touches the ground"),
+            Transition("compression", "extension",
+                       lambda o: o["in_state"] > MIN_COMPRESSION and o["knee_v"] < -KNEE_TURN,
+                       "the knee begins to extend"),
+            Transition("extension", "flight", lambda o: o["touch"] <= 0.0, "the foot leaves the ground"),
+        ]
+
+    def start(self):
+        self._apply("flight")
+
+    def control(self, t):
+        d, o = self.data, self.obs
+        o["touch"] = d.sensordata[self.touch]
+        o["knee_v"] = d.qvel[self.knee_v]
+        o["in_state"] = t - self.since
+        before = self.machine.current
+        new = self.machine.step(o, t)
+        if new is None:
+            return
+        self.since = t
+        self.events.append({"t": round(t, 6), "kind": "state", "machine": self.machine.name, "from": before,
+                            "to": new.name})
+        self._apply(new.law)
+
+    def _apply(self, law):
+        p, knee = self.prefix, f"{self.prefix}_knee"
+        self.servos.apply({f"{p}_{j}": q for j, q in self.posture.items()})
+        if law == "flight":
+            self.servos.set_gains(knee, self.stiff)
+            return
+        self.servos.set_gains(knee, self.spring)
+        if law == "extension":
+            self.servos.set_point(knee, self.posture["knee"] - self.extension * KNEE_STROKE)
+
+
+class SeesawController:
+    signal_shapes = {"sig_plank_angle": (), "sig_contact": (2,), "sig_knee": (2,)}
+
+    def __init__(self, model, data, postures, springs, extensions):
+        """`postures`, `springs` and `extensions` are keyed by rider prefix, "L" then "R"."""
+        self.data = data
+        self.events = []
+        self.riders = [Rider(model, data, p, postures[p], springs[p], extensions[p], self.events) for p in ("L", "R")]
+        self.machines = [r.machine for r in self.riders]
+        self.plank = int(model.jnt_qposadr[model.joint("plank_pivot").id])
+        self.touch = np.array([r.touch for r in self.riders])
+        self.knee = np.array([r.knee_q for r in self.riders])
+
+    def start(self):
+        for r in self.riders:
+            r.start()
+
+    def control(self, t):
+        for r in self.riders:
+            r.control(t)
+
+    def signals(self):
+        d = self.data
+        return {"sig_plank_angle": d.qpos[self.plank], "sig_contact": d.sensordata[self.touch] > TOUCH_FORCE,
+                "sig_knee": d.qpos[self.knee]}

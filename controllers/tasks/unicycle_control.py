@@ -1,0 +1,216 @@
+"""The unicycle's controller, as the paper gives it, with constant gains.
+
+The wheel torque is tau = k_phi phi + k_phidot phidot + k_xdot (xdot_d - xdot), tau positive driving the
+wheel forward. phi is the lean of the whole system's centre of mass about the hub, not the stem's angle:
+the bent legs move the balance point to a stem angle of about -0.04 rad, which the gains read as a lean
+and turn into a standing offset of tens of cm (measured_notes.md). The gains came from an LQR on a lumped
+wheel-and-pendulum model (the notes); k_xdot is negative in this form: to speed up, the wheel is first
+held back so the rider leans forward.
+
+There is no hub motor: the legs make tau. Each leg takes the share 1/2 + 1/2 sin(theta) sign(tau) (theta:
+its pedal's crank angle from the top, forward positive; the other leg's theta is half a turn on, so its
+share is 1 - weight). The force a foot should put on its pedal is a preload P along the lower leg plus a
+part lambda along the crank's tangent t, lambda chosen so the pair gives exactly the leg's share:
+c x (P e + lambda t) = w tau. The hip and knee torques that put force F on the pedal through a massless
+leg are the Jacobian transpose: for a hinge j with axis a_j at p_j and the foot at p_f, the foot moves
+by a_j x (p_f - p_j) per radian, so tau_j = a_j . ((p_f - p_j) x F). In the lower leg's frame (f_x across,
+forward; f_z along, toward the knee), with ul, ll the upper and lower leg and alpha the knee's flexion,
+that is tau_knee = -ll f_x (a force along the shank passes through the knee) and
+tau_hip = ll f_x + ul (f_x cos(alpha) + f_z sin(alpha)), for this model's hip about -y and knee about +y;
+the paper prints the same up to the hip's sign, garbled.
+
+The state machine only switches between position control (xdot_d = k_x (x_d - x), limited to the
+maximum speed) and velocity control (xdot_d the target), following the user's schedule.
+"""
+import math
+
+import mujoco
+import numpy as np
+
+from ..fsm import Machine, State, Transition
+from .unicycle_model import PHASE, SIDES
+
+K_PHI = 548.0      # N m / rad
+K_PHIDOT = 144.0   # N m s / rad
+K_XDOT = -84.0     # N s
+K_X = 0.8          # 1/s: desired speed per metre of position error
+PRELOAD = 150.0    # N along each lower leg; the notes' lowest pressing force with it was 117 N
+MODES = ("position", "velocity")
+COMMAND_MODE = {"x": "position", "v": "velocity"}
+
+
+def command_at(plan, t):
+    """(mode letter, value) in force at t; the last command holds after the plan ends."""
+    end = 0.0
+    for letter, value, seconds in plan:
+        end += seconds
+        if t < end - 1e-12:
+            return letter, value
+    return plan[-1][0], plan[-1][1]
+
+
+class UnicycleController:
+    signal_shapes = {"sig_x": (), "sig_xdot": (), "sig_x_desired": (), "sig_xdot_desired": (),
+                     "sig_stem_angle": (), "sig_pedal_force": (2, 2), "sig_mode": ()}
+
+    def __init__(self, model, data, geo, plan, max_speed, drive="legs", posture=0.0):
+        self.model, self.data, self.geo = model, data, geo
+        self.plan, self.max_speed, self.drive, self.posture = plan, max_speed, drive, posture
+        self.q = {n: model.jnt_qposadr[model.joint(n).id] for n in ("hub_x", "hub_z", "stem", "wheel_axle")}
+        self.v = {n: model.jnt_dofadr[model.joint(n).id] for n in ("hub_x", "hub_z", "stem", "wheel_axle")}
+        self.frame = model.body("frame").id
+        self.legs = {s: self._leg_ids(s) for s in SIDES}
+        self.pivot = model.actuator("seat_pivot").id
+        self.hub = model.actuator("hub_motor").id if drive == "hub" else None
+        self.cradle = {model.geom(f"cradle_{s}{k}").id: i for i, s in enumerate(SIDES) for k in (0, 1)} \
+            if drive == "legs" else {}
+        self.forces = np.zeros((2, 2))
+        self.obs = {"command": plan[0][0]}
+        self.x_desired, self.xdot_desired, self.tau = math.nan, 0.0, 0.0
+        self.events = []
+        self.machine = Machine("mode", [State(m, m) for m in MODES], [
+            Transition("position", "velocity", lambda o: o["command"] == "v", "user: velocity control"),
+            Transition("velocity", "position", lambda o: o["command"] == "x", "user: position control"),
+        ], initial=COMMAND_MODE[plan[0][0]])
+        self.machines = [self.machine]
+
+    def _leg_ids(self, side):
+        m = self.model
+        return {"thigh": m.body(f"thigh_{side}").id, "shank": m.body(f"shank_{side}").id,
+                "sole": m.site(f"sole_{side}").id, "pedal": m.body(f"pedal_{side}").id,
+                "hip": m.actuator(f"hip_{side}").id, "knee": m.actuator(f"knee_{side}").id,
+                "pelvis_q": m.jnt_qposadr[m.joint("seat_pivot").id], "phase": PHASE[side]}
+
+    def start(self):
+        """Set the posture, and the first command's controls, at t = 0."""
+        self.data.ctrl[self.pivot] = self.posture
+        self.control(0.0)
+
+    # ---------------------------------------------------------------- the paper's law
+
+    def control(self, t):
+        letter, value = command_at(self.plan, t)
+        self.obs["command"] = letter
+        before = self.machine.current
+        if self.machine.step(self.obs, t) is not None:
+            self.events.append({"t": round(t, 6), "kind": "state", "machine": "mode", "from": before,
+                                "to": self.machine.current})
+        self.xdot_desired = self._desired_speed(value)
+        self.tau = self._wheel_torque()
+        if self.drive == "hub":
+            self.data.ctrl[self.hub] = self.tau
+            self._place_legs()
+        else:
+            self._drive_pedals(self.tau)
+
+    def _desired_speed(self, value):
+        if self.machine.current == "velocity":
+            self.x_desired = math.nan
+            return value
+        self.x_desired = value
+        error = value - self.data.qpos[self.q["hub_x"]]
+        return max(-self.max_speed, min(self.max_speed, K_X * error))
+
+    def _wheel_torque(self):
+        phi, phidot = self.lean()
+        xdot = self.data.qvel[self.v["hub_x"]]
+        return K_PHI * phi + K_PHIDOT * phidot + K_XDOT * (self.xdot_desired - xdot)
+
+    def lean(self):
+        """(phi, phidot): the whole system's centre of mass about the hub, from vertical, forward positive."""
+        m, d = self.model, self.data
+        mujoco.mj_subtreeVel(m, d)
+        com, hub = d.subtree_com[self.frame], d.xpos[self.frame]
+        dx, dz = com[0] - hub[0], com[2] - hub[2]
+        vel = d.subtree_linvel[self.frame]
+        vx, vz = vel[0] - d.qvel[self.v["hub_x"]], vel[2] - d.qvel[self.v["hub_z"]]
+        return math.atan2(dx, dz), (dz * vx - dx * vz) / (dx * dx + dz * dz)
+
+    def crank_angle(self, leg):
+        """The leg's pedal angle from the top, forward positive (the wheel's absolute angle plus its phase)."""
+        q = self.data.qpos
+        return q[self.q["stem"]] + q[self.q["wheel_axle"]] + leg["phase"]
+
+    def _drive_pedals(self, tau):
+        sign = 1.0 if tau >= 0 else -1.0
+        c = self.geo.crank
+        legs = []
+        for leg in self.legs.values():
+            theta = self.crank_angle(leg)
+            cx, cz = c * math.sin(theta), c * math.cos(theta)      # the pedal from the hub
+            ex, ez = self._leg_axis(leg)                           # knee to foot: the pressing direction
+            legs.append((leg, theta, ex, ez, PRELOAD * (cz * ex - cx * ez)))
+        rest = tau - sum(item[4] for item in legs)                 # what the preloads leave to the shares
+        for leg, theta, ex, ez, _ in legs:
+            lam = (0.5 + 0.5 * math.sin(theta) * sign) * rest / c
+            fx = PRELOAD * ex + lam * math.cos(theta)              # t = (cos theta, -sin theta)
+            fz = PRELOAD * ez - lam * math.sin(theta)
+            hip_torque, knee_torque = self._leg_torques(leg, fx, fz)
+            self.data.ctrl[leg["hip"]] = hip_torque
+            self.data.ctrl[leg["knee"]] = knee_torque
+
+    def _leg_axis(self, leg):
+        r = self.data.xmat[leg["shank"]]      # the shank's -z is its axis from knee to foot
+        return -r[2], -r[8]
+
+    def _leg_torques(self, leg, fx, fz):
+        """Jacobian transpose of the massless leg: hip about -y, knee about +y (build.Y_FWD, Y_BACK)."""
+        d = self.data
+        foot, knee, hip = d.site_xpos[leg["sole"]], d.xpos[leg["shank"]], d.xpos[leg["thigh"]]
+        moment_hip = (foot[2] - hip[2]) * fx - (foot[0] - hip[0]) * fz       # ((p_f - p_j) x F)_y
+        moment_knee = (foot[2] - knee[2]) * fx - (foot[0] - knee[0]) * fz
+        return -moment_hip, moment_knee
+
+    # ---------------------------------------------------------------- --drive hub
+
+    def _place_legs(self):
+        """Servo set points that put each foot on its pedal (two-link inverse kinematics, knee forward)."""
+        d, g = self.data, self.geo
+        pitch = d.qpos[self.q["stem"]] + d.qpos[self.legs["l"]["pelvis_q"]]
+        for leg in self.legs.values():
+            hip, pedal = d.xpos[leg["thigh"]], d.xpos[leg["pedal"]]
+            hip_q, knee_q = leg_ik(pedal[0] - hip[0], pedal[2] - hip[2], g.thigh, g.shank, pitch)
+            d.ctrl[leg["hip"]] = hip_q
+            d.ctrl[leg["knee"]] = knee_q
+
+    # ---------------------------------------------------------------- the trace
+
+    def pedal_forces(self):
+        """(2, 2): each cradle's contact forces on its foot, in the lower leg's frame (across, along)."""
+        d, out = self.data, self.forces
+        out[:] = 0.0
+        if not self.cradle or d.ncon == 0:
+            return out
+        con = d.contact
+        for geoms, frame, adr in zip(con.geom, con.frame, con.efc_address):
+            foot = 1 if geoms[1] in self.cradle else (0 if geoms[0] in self.cradle else -1)
+            if foot < 0 or adr < 0:
+                continue
+            leg = self.cradle[geoms[foot]]
+            # the normal points from geom 0 to geom 1; a positive normal force pushes geom 1 along it
+            f = d.efc_force[adr] * (1.0 if foot == 1 else -1.0) * frame[:3]
+            r = d.xmat[self.legs[SIDES[leg]]["shank"]]
+            out[leg, 0] += f[0] * r[0] + f[1] * r[3] + f[2] * r[6]
+            out[leg, 1] += f[0] * r[2] + f[1] * r[5] + f[2] * r[8]
+        return out
+
+    def signals(self):
+        d, q = self.data, self.q
+        return {"sig_x": d.qpos[q["hub_x"]], "sig_xdot": d.qvel[self.v["hub_x"]], "sig_x_desired": self.x_desired,
+                "sig_xdot_desired": self.xdot_desired, "sig_stem_angle": d.qpos[q["stem"]],
+                "sig_pedal_force": self.pedal_forces(), "sig_mode": float(self.machine.index)}
+
+
+def leg_ik(dx, dz, thigh, shank, pitch):
+    """(hip, knee) joint angles putting the foot at (dx, dz) from the hip, the knee forward.
+
+    Segment angles are from straight down, forward positive: the thigh's a1 = hip - pitch (the pelvis
+    pitched forward by `pitch` about +y turns its down axis back), the shank's a2 = a1 - knee.
+    """
+    reach = min(math.hypot(dx, dz), 0.999 * (thigh + shank))
+    toward = math.atan2(dx, -dz)
+    cos_knee = (thigh ** 2 + shank ** 2 - reach ** 2) / (2 * thigh * shank)   # interior angle
+    cos_hip = (thigh ** 2 + reach ** 2 - shank ** 2) / (2 * thigh * reach)
+    knee = math.pi - math.acos(max(-1.0, min(1.0, cos_knee)))
+    a1 = toward + math.acos(max(-1.0, min(1.0, cos_hip)))
+    return a1 + pitch, knee

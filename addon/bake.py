@@ -120,7 +120,9 @@ def bake_to_file(result, path, fps, start_from=None):
     if start_from:
         bpy.ops.wm.open_mainfile(filepath=start_from)
     else:
-        bpy.ops.wm.read_factory_settings(use_empty=True)
+        # an empty factory scene; unlike read_factory_settings this keeps the preferences and add-ons
+        # (inside `blender -c` this very extension is one of them)
+        bpy.ops.wm.read_homefile(use_empty=True, use_factory_startup=True)
     bake_result(result, fps, bpy.context.scene)
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(suffix=".blend", dir=folder)

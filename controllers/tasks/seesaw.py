@@ -22,14 +22,20 @@ from .seesaw_control import SeesawController
 
 CONTROL_DT = 0.01
 SIDE_NAMES = {"L": "left", "R": "right"}
-#: degrees, flexion positive: the touchdown posture (the hip is solved, see `solve_hip`) and the rest
-POSTURE_DEG = {"waist": 0.0, "hip": 50.0, "knee": 70.0, "ankle": -20.0}
-HIP_SEARCH_DEG = (25.0, 95.0)      # the hip angles the touchdown solve may choose from
+#: degrees, flexion positive: the touchdown posture; the hip is solved (see `solve_hip`) and the knee
+#: follows it, so the shank hangs `SHANK_BEHIND_DEG` behind the seat's vertical
+POSTURE_DEG = {"waist": 0.0, "ankle": -20.0}
+#: the shank behind vertical: the foot swings back and up as the knee bends, so the leg moving back to
+#: this posture after a push lifts the foot off the ground instead of sweeping it through the lowest point
+SHANK_BEHIND_DEG = 20.0
+HIP_SEARCH_DEG = (25.0, 110.0)     # the hip angles the touchdown solve may choose from
 TOUCHDOWN_TILT = np.radians(7.0)   # the plank's tilt at which a foot in flight posture meets the ground
-START_TILT = np.radians(5.0)       # released at rest, the left end a little down, feet off the ground
+START_TILT = np.radians(5.0)       # released at rest, one end a little down, feet off the ground
 #: the knee spring in compression and extension: stiffness as a fraction of the rider's leg weight
 #: torque m g l (N m/rad), and its damping as a time constant (s); both scale with the rider
 SPRING_STIFFNESS = 0.6
+#: m: the nearest a balancing rider may sit to the pivot, with room for the legs before the fulcrum
+MIN_SEAT = 0.45
 SPRING_DAMPING = 0.02
 
 
@@ -48,12 +54,12 @@ class Settings:
     def resolved(self):
         """Validated settings; a rider's extension defaults to `extension`."""
         check_seconds(self.seconds)
-        ext = check_range("--extension", self.extension, 0, 1, "the knee extension, 0 (none) to 1 (full)")
+        ext = check_range("--extension", self.extension, 0, 1, "the knee extension (0 none, 1 full)")
         per_rider = {}
         for side in ("left", "right"):
             value = getattr(self, f"extension_{side}")
             per_rider[side] = ext if value is None else check_range(
-                f"--extension-{side}", value, 0, 1, "the knee extension, 0 (none) to 1 (full)")
+                f"--extension-{side}", value, 0, 1, "the knee extension (0 none, 1 full)")
             check_rider(side, getattr(self, f"height_{side}"), getattr(self, f"mass_{side}"))
         return Settings(float(self.seconds), ext, per_rider["left"], per_rider["right"], float(self.height_left),
                         float(self.mass_left), float(self.height_right), float(self.mass_right), int(self.seed))
@@ -88,10 +94,11 @@ def scenario(settings):
     riders = {"L": bodies.child(s.height_left, s.mass_left), "R": bodies.child(s.height_right, s.mass_right)}
     spec, rig, model, data = _balanced_model(riders)
     postures = {p: solve_posture(model, data, p) for p in riders}
-    springs = {p: knee_spring(riders[p]) for p in riders}
+    springs = {p: knee_spring(riders[p], abs(model.body(f"{p}_pelvis").pos[0])) for p in riders}
     extensions = {"L": s.extension_left, "R": s.extension_right}
     ctrl = SeesawController(model, data, postures, springs, extensions)
-    pose(model, data, postures, -START_TILT)
+    first = "R" if s.extension_right > s.extension_left else "L"   # the harder pusher starts down
+    pose(model, data, postures, model_.SIDES[first] * START_TILT)
     ctrl.start()
     params = {"seconds": s.seconds, "extension": s.extension, "extension_left": s.extension_left,
               "extension_right": s.extension_right, "height_left": s.height_left, "mass_left": s.mass_left,
@@ -112,22 +119,31 @@ def _balanced_model(riders):
         return spec, rig, model, data
     reach = abs(data.subtree_com[model.body(f"{heavy}_pelvis").id][0])   # COM distance at the full seat
     seats = {light: model_.SEAT, heavy: model_.SEAT - (reach - moment[light] / riders[heavy].mass)}
+    if seats[heavy] < MIN_SEAT:
+        raise InputError(f"--mass-{SIDE_NAMES[heavy]}", riders[heavy].mass,
+                         f"against {riders[light].mass:g} kg the riders balance only with this one "
+                         f"{seats[heavy]:.2f} m from the pivot (at least {MIN_SEAT} m): choose closer masses")
     spec, rig, _ = model_.build(riders, seats)
     model = spec.compile()
     return spec, rig, model, mujoco.MjData(model)
 
 
-def knee_spring(human):
-    """The soft knee of compression and extension, scaled to the rider's leg."""
+def knee_spring(human, seat):
+    """The soft knee of compression and extension, scaled to the rider's leg and lever.
+
+    A heavier rider, moved in to balance, presses the plank through a shorter lever, so the spring is
+    stiffened by the lever's ratio to the full seat's: both ends then come down about as far.
+    """
     leg = human["thigh"].length + human["shank"].length
-    kp = SPRING_STIFFNESS * human.mass * 9.81 * leg
+    kp = SPRING_STIFFNESS * human.mass * 9.81 * leg * model_.SEAT / seat
     return Gains(kp, kp * SPRING_DAMPING)
 
 
 def solve_posture(model, data, prefix):
     """Set points in radians for rider `prefix`: the hip solved for the touchdown tilt, the arms for the handle."""
-    out = {f"{k}": math.radians(v) for k, v in POSTURE_DEG.items()}
+    out = {k: math.radians(v) for k, v in POSTURE_DEG.items()}
     out["hip"] = solve_hip(model, data, prefix, out)
+    out["knee"] = out["hip"] + math.radians(SHANK_BEHIND_DEG)
     pose(model, data, {prefix: out}, 0.0)
     for joint in ("shoulder", "elbow"):
         out[joint] = float(data.joint(f"{prefix}_{joint}").qpos[0])
@@ -150,10 +166,11 @@ def solve_hip(model, data, prefix, posture):
     for joint, value in posture.items():
         data.joint(f"{prefix}_{joint}").qpos[0] = value
     data.joint("plank_pivot").qpos[0] = model_.SIDES[prefix] * TOUCHDOWN_TILT
-    hip = data.joint(f"{prefix}_hip")
+    hip, knee = data.joint(f"{prefix}_hip"), data.joint(f"{prefix}_knee")
     lo, hi = np.radians(HIP_SEARCH_DEG)
     for _ in range(40):
         hip.qpos[0] = 0.5 * (lo + hi)
+        knee.qpos[0] = hip.qpos[0] + math.radians(SHANK_BEHIND_DEG)
         if _sole_height(model, data, prefix) > 0:
             hi = hip.qpos[0]
         else:

@@ -15,7 +15,8 @@ Foot and ground: a MuJoCo soft contact between a sphere at the ball of each foot
 It is the paper's two orthogonal pairs of springs and dampers: the normal pair is the contact's implicit
 spring-damper (time constant `GROUND_SOLREF`, critically damped, stretched by the foot's penetration), the
 tangential pair is the contact's friction row, which holds the foot where it touched down (a friction
-coefficient well above what the push needs, so the foot sticks). MuJoCo creates the contact at the
+coefficient well above what the push needs, and friction rows made stiff with `IMPRATIO`, so the foot
+sticks). MuJoCo creates the contact at the
 physics step the foot touches and removes it at the step it leaves, so the springs connect at touchdown
 and disconnect at lift-off with no Python between control ticks; an equality to a mocap anchor switched by
 `eq_active` could only switch at the control rate, would pull the foot down until Python noticed the
@@ -40,6 +41,9 @@ HIP_ABOVE_SEAT = 0.045    # of height: the hip joint over the seat (Winter: hip 
 LIMBS = 2                 # each planar limb is the pair
 GROUND_SOLREF = (0.01, 1.0)    # contact spring-damper: 10 ms time constant, critically damped
 FRICTION = 1.5            # shoe on a rubber mat is about 1; more, so the foot sticks while it pushes
+#: friction rows this many times harder than the normal one (with elliptic cones, MuJoCo's setting against
+#: creep): with the default 1 a planted sole creeps about 1 cm a stance, with 10 it moves only by rolling
+IMPRATIO = 10.0
 FOOT_CONTACT = 0.02       # m, radius of the contact sphere at the ball of the foot
 BALL_OF_FOOT = 0.72       # the metatarsal heads, as a fraction of the foot from the heel
 GROUND_BITS, FOOT_BITS = 1, 2  # collision bits: feet touch the ground, never each other
@@ -72,6 +76,8 @@ def build(riders, seats=None):
     seats = seats or {p: SEAT for p in SIDES}
     spec = new_spec("seesaw")
     spec.option.gravity = np.array([0.0, 0.0, -9.81])
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = IMPRATIO
     rig = Rig(characters={CHARACTERS[p]: [] for p in SIDES}, props=["fulcrum", "plank"])
     _ground(spec)
     plank = _plank(spec, rig)

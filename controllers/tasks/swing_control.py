@@ -17,7 +17,7 @@ from .schedule import command_at
 
 #: lean once the swing passes this fraction of the last amplitude on that side; earlier than the notes'
 #: 0.9-0.95 because the servos take about 0.3 s to move the body, so the lean lands at the extreme
-ANTICIPATE = 0.65
+ANTICIPATE = 0.3
 #: seconds a state is held before "nears the extreme" may fire: a pose change jerks the centre of mass
 #: (at release, and at each lean), which reverses its measured velocity for a few steps and would
 #: otherwise pass for the extreme; the lean itself comes about 0.3 s after the bottom
@@ -27,13 +27,16 @@ START_DWELL = 0.5
 #: seconds over which a set point moves to the new posture, on a minimum-jerk path: a child swings its
 #: limbs over a good part of a second, not in a step (a stepped set point whips the light links at
 #: thousands of deg/s)
-RAMP = 0.6
+RAMP = 0.8
+#: the first move, from the release pose, is slower still: the body starts from rest and the whole swing
+#: answers it (a fast first move whips the legs hardest)
+START_RAMP = 0.8
 POSTURES_DEG = {
     # joint set points in degrees, flexion positive; the shoulder is solved so the hands reach the rope.
     # Wide but inside the range of motion (limits.ROM_DEG): lying back with the legs stretched up and the
     # feet pointed, then sitting up, tucking the legs and pulling hard on the rope
-    "lean_back": {"waist": -17.0, "hip": 116.0, "knee": 13.0, "ankle": -43.0, "elbow": 9.0, "wrist": 0.0},
-    "pull_in": {"waist": 22.0, "hip": 75.0, "knee": 117.0, "ankle": -2.0, "elbow": 142.0, "wrist": 10.0},
+    "lean_back": {"waist": -17.0, "hip": 122.0, "knee": 13.0, "ankle": -43.0, "elbow": 9.0, "wrist": 0.0},
+    "pull_in": {"waist": 22.0, "hip": 75.0, "knee": 90.0, "ankle": -2.0, "elbow": 95.0, "wrist": 10.0},
 }
 PHASES = ("behind_forward", "ahead_forward", "ahead_backward", "behind_backward")
 LAW = {"behind_forward": "lean_back", "ahead_forward": "lean_back",
@@ -153,15 +156,16 @@ class SwingController:
             jitter = self.rng.normal(0.0, np.radians(3.0) * self.variation, len(target))
             target = {k: v + j for (k, v), j in zip(target.items(), jitter)}
         goal = np.array([target[name] for name in self.servos.ids])
-        self._ramp = (t, self.data.ctrl[self._ids].copy(), goal)
+        duration = START_RAMP if t < START_DWELL else RAMP
+        self._ramp = (t, duration, self.data.ctrl[self._ids].copy(), goal)
         self._advance_ramp(t)
 
     def _advance_ramp(self, t):
         """Move the set points along the minimum-jerk path s^3 (10 - 15 s + 6 s^2) toward the posture."""
         if self._ramp is None:
             return
-        t0, begin, goal = self._ramp
-        s = min(max((t - t0) / RAMP, 0.0), 1.0)
+        t0, duration, begin, goal = self._ramp
+        s = min(max((t - t0) / duration, 0.0), 1.0)
         self.data.ctrl[self._ids] = begin + (goal - begin) * (s ** 3 * (10.0 - 15.0 * s + 6.0 * s * s))
         if s >= 1.0:
             self._ramp = None

@@ -18,21 +18,21 @@ from .. import bodies
 from ..build import Rig, Shape, Y_BACK, Y_FWD, add_geom, hinge, joint_servo, new_spec, segment_body, set_inertia
 
 PIVOT_HEIGHT = 2.6
-ROPE = 2.18           # pivot to seat, physics_facts section 3 (2.0-2.5 m typical)
-GRIP_HEIGHT = 0.34    # hands on the rope above the seat (tuned with the postures for the pump)
+ROPE = 2.0            # pivot to seat, physics_facts section 3 (2.0-2.5 m typical)
+GRIP_HEIGHT = 0.62    # hands on the rope above the seat (tuned with the postures for the pump)
 LIMBS = 2             # each planar limb is the pair
 
 #: joint: (kind for strength and range, natural frequency rad/s, damping ratio)
 SERVOS = {
     "hip": ("hip", 12.0, 1.0),
     "knee": ("knee", 20.0, 1.0),       # brisk enough for the knee to follow its set point
-    "ankle": ("ankle", 2 * np.pi * 2.0, 1.0),
+    "ankle": ("ankle", 25.0, 1.2),     # firm and damped: the light foot must not flop
     "waist": ("waist", 10.0, 1.0),
     # the shoulder is overdamped: it damps the body's whip about the rope pivot, which otherwise trades
     # energy with the swing and makes a held pose (coasting) gain or lose a degree a half-cycle
     "shoulder": ("shoulder", 38.0, 2.5),
     "elbow": ("elbow", 30.0, 1.0),
-    "wrist": ("wrist", 2 * np.pi * 2.0, 1.0),
+    "wrist": ("wrist", 30.0, 1.5),     # firm and overdamped: the hand is held, not whipped by the loop
 }
 CHARACTER = "Swing Child"
 

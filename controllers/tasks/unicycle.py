@@ -131,7 +131,7 @@ def scenario(settings):
     model = spec.compile()
     data = mujoco.MjData(model)
     balance(model, data, geo)
-    ctrl = UnicycleController(model, data, geo, s.plan(s.seconds), s.max_speed, s.drive)
+    ctrl = UnicycleController(model, data, geo, s.plan(s.seconds), s.max_speed, CONTROL_DT, s.drive)
     ctrl.start()
     params = {"seconds": s.seconds, "target_x": s.target_x, "target_speed": s.target_speed,
               "schedule": s.schedule, "max_speed": s.max_speed, "drive": s.drive, "height": s.height,

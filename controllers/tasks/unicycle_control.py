@@ -34,7 +34,9 @@ K_PHI = 548.0      # N m / rad
 K_PHIDOT = 144.0   # N m s / rad
 K_XDOT = -84.0     # N s
 K_X = 0.8          # 1/s: desired speed per metre of position error
-PRELOAD = 150.0    # N along each lower leg; the notes' lowest pressing force with it was 117 N
+G = 9.81
+PRELOAD = 150.0
+ACCEL = 1.0        # m/s^2: the desired speed moves toward each command at most this fast    # N along each lower leg; the notes' lowest pressing force with it was 117 N
 MODES = ("position", "velocity")
 COMMAND_MODE = {"x": "position", "v": "velocity"}
 
@@ -53,8 +55,8 @@ class UnicycleController:
     signal_shapes = {"sig_x": (), "sig_xdot": (), "sig_x_desired": (), "sig_xdot_desired": (),
                      "sig_stem_angle": (), "sig_pedal_force": (2, 2), "sig_mode": ()}
 
-    def __init__(self, model, data, geo, plan, max_speed, drive="legs", posture=0.0):
-        self.model, self.data, self.geo = model, data, geo
+    def __init__(self, model, data, geo, plan, max_speed, control_dt, drive="legs", posture=0.0):
+        self.model, self.data, self.geo, self.dt = model, data, geo, control_dt
         self.plan, self.max_speed, self.drive, self.posture = plan, max_speed, drive, posture
         self.q = {n: model.jnt_qposadr[model.joint(n).id] for n in ("hub_x", "hub_z", "stem", "wheel_axle")}
         self.v = {n: model.jnt_dofadr[model.joint(n).id] for n in ("hub_x", "hub_z", "stem", "wheel_axle")}
@@ -79,7 +81,8 @@ class UnicycleController:
         return {"thigh": m.body(f"thigh_{side}").id, "shank": m.body(f"shank_{side}").id,
                 "sole": m.site(f"sole_{side}").id, "pedal": m.body(f"pedal_{side}").id,
                 "hip": m.actuator(f"hip_{side}").id, "knee": m.actuator(f"knee_{side}").id,
-                "pelvis_q": m.jnt_qposadr[m.joint("seat_pivot").id], "phase": PHASE[side]}
+                "pelvis_q": m.jnt_qposadr[m.joint("seat_pivot").id], "phase": PHASE[side],
+                "masses": (m.body(f"thigh_{side}").mass[0], m.body(f"shank_{side}").mass[0])}
 
     def start(self):
         """Set the posture, and the first command's controls, at t = 0."""
@@ -104,12 +107,16 @@ class UnicycleController:
             self._drive_pedals(self.tau)
 
     def _desired_speed(self, value):
+        """The speed the command asks for, reached at ACCEL: a step in xdot_d would ask k_xdot times
+        the step of the wheel at once, more than a foot can push sideways at a dead centre."""
         if self.machine.current == "velocity":
-            self.x_desired = math.nan
-            return value
-        self.x_desired = value
-        error = value - self.data.qpos[self.q["hub_x"]]
-        return max(-self.max_speed, min(self.max_speed, K_X * error))
+            self.x_desired, wanted = math.nan, value
+        else:
+            self.x_desired = value
+            error = value - self.data.qpos[self.q["hub_x"]]
+            wanted = max(-self.max_speed, min(self.max_speed, K_X * error))
+        step = ACCEL * self.dt
+        return self.xdot_desired + max(-step, min(step, wanted - self.xdot_desired))
 
     def _wheel_torque(self):
         phi, phidot = self.lean()
@@ -154,12 +161,18 @@ class UnicycleController:
         return -r[2], -r[8]
 
     def _leg_torques(self, leg, fx, fz):
-        """Jacobian transpose of the massless leg: hip about -y, knee about +y (build.Y_FWD, Y_BACK)."""
+        """Jacobian transpose of the massless leg (hip about -y, knee about +y: build.Y_FWD, Y_BACK), plus
+        the torques that hold the leg's own weight, so the pedal feels F as if the leg were massless."""
         d = self.data
         foot, knee, hip = d.site_xpos[leg["sole"]], d.xpos[leg["shank"]], d.xpos[leg["thigh"]]
         moment_hip = (foot[2] - hip[2]) * fx - (foot[0] - hip[0]) * fz       # ((p_f - p_j) x F)_y
         moment_knee = (foot[2] - knee[2]) * fx - (foot[0] - knee[0]) * fz
-        return -moment_hip, moment_knee
+        thigh_com, shank_com = d.xipos[leg["thigh"]], d.xipos[leg["shank"]]
+        m_thigh, m_shank = leg["masses"]
+        # gravity (0, 0, -g m) at a centre of mass r from the joint has the moment (r x F)_y = g m r_x
+        weight_hip = G * (m_thigh * (thigh_com[0] - hip[0]) + m_shank * (shank_com[0] - hip[0]))
+        weight_knee = G * m_shank * (shank_com[0] - knee[0])
+        return -moment_hip + weight_hip, moment_knee - weight_knee
 
     # ---------------------------------------------------------------- --drive hub
 

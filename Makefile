@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 PINS := bpy==5.0.1 mujoco==4.0.1
 DEV := matplotlib pytest
 
-.PHONY: venv test test-versions demo bench dist samples clean
+.PHONY: venv test test-versions test-real demo bench dist samples clean
 
 venv: $(VENV)/.ready
 
@@ -24,6 +24,10 @@ test: venv
 # the Blender versions matrix: bpy 4.2.0 and 5.0.1 on Python 3.11, 5.3.1 on Python 3.13
 test-versions: venv
 	bash tools/test_versions.sh
+
+# the extension in a real Blender (Debian's 4.3 in a chroot): installed from its zip, `blender -b -c`, the UI
+test-real: venv
+	bash tests/real/run.sh
 
 demo: venv
 	mkdir -p out

@@ -25,8 +25,12 @@ class TaskPanel:
         settings = getattr(context.scene.active_motion, self.task)
         col = self.layout.column(align=True)
         for name in self.fields:
-            col.prop(settings, name)
+            if self.shown(settings, name):
+                col.prop(settings, name)
         self.layout.operator(f"active_motion.simulate_{self.task}", icon="PLAY")
+
+    def shown(self, settings, name):
+        return True
 
 
 class ACTIVE_MOTION_PT_swing(TaskPanel, bpy.types.Panel):
@@ -36,4 +40,27 @@ class ACTIVE_MOTION_PT_swing(TaskPanel, bpy.types.Panel):
     fields = ("schedule", "start_angle", "seconds", "fps", "height", "mass", "variation", "seed")
 
 
-CLASSES = [ACTIVE_MOTION_PT_main, ACTIVE_MOTION_PT_swing]
+class ACTIVE_MOTION_PT_seesaw(TaskPanel, bpy.types.Panel):
+    bl_label = "Seesaw"
+    bl_idname = "ACTIVE_MOTION_PT_seesaw"
+    task = "seesaw"
+    fields = ("extension", "per_rider", "extension_left", "extension_right", "seconds", "fps",
+              "height_left", "mass_left", "height_right", "mass_right", "seed")
+
+    def shown(self, settings, name):
+        return settings.per_rider or name not in ("extension_left", "extension_right")
+
+
+class ACTIVE_MOTION_PT_unicycle(TaskPanel, bpy.types.Panel):
+    bl_label = "Unicycle"
+    bl_idname = "ACTIVE_MOTION_PT_unicycle"
+    task = "unicycle"
+    fields = ("mode", "target_x", "target_speed", "schedule", "max_speed", "drive", "seconds", "fps",
+              "height", "mass", "seed")
+    BY_MODE = {"target_x": "POSITION", "target_speed": "VELOCITY", "schedule": "SCHEDULE"}
+
+    def shown(self, settings, name):
+        return self.BY_MODE.get(name, settings.mode) == settings.mode
+
+
+CLASSES = [ACTIVE_MOTION_PT_main, ACTIVE_MOTION_PT_swing, ACTIVE_MOTION_PT_seesaw, ACTIVE_MOTION_PT_unicycle]

@@ -1,6 +1,6 @@
 """Settings on the Scene (`scene.active_motion.<task>`), one PropertyGroup per task, mirroring the CLI."""
 import bpy
-from bpy.props import FloatProperty, IntProperty, PointerProperty, StringProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty, StringProperty
 
 
 class CommonSettings:
@@ -33,8 +33,73 @@ class SwingSettings(CommonSettings, bpy.types.PropertyGroup):
                 "height": self.height, "mass": self.mass, "variation": self.variation, "seed": self.seed}
 
 
+def _rider(side, default_height=1.28, default_mass=25.8):
+    return (FloatProperty(name=f"{side} Height", description=f"The {side.lower()} rider's height in metres",
+                          default=default_height, soft_min=0.9, soft_max=2.2, unit="LENGTH"),
+            FloatProperty(name=f"{side} Mass", description=f"The {side.lower()} rider's mass in kg",
+                          default=default_mass, soft_min=12.0, soft_max=160.0))
+
+
+class SeesawSettings(CommonSettings, bpy.types.PropertyGroup):
+    seconds: FloatProperty(name="Seconds", description="Clip length in simulated seconds (0 < S <= 3600)",
+                           default=30.0, min=0.0, soft_min=1.0, max=3600.0)
+    extension: FloatProperty(name="Extension", description="Knee extension of both riders, 0 (none) to 1 "
+                             "(full): it sets the height of the bounce", default=0.5, min=0.0, max=1.0)
+    per_rider: BoolProperty(name="Per Rider", description="Give each rider an extension of their own")
+    extension_left: FloatProperty(name="Left Extension", default=0.5, min=0.0, max=1.0,
+                                  description="Knee extension of the left rider")
+    extension_right: FloatProperty(name="Right Extension", default=0.5, min=0.0, max=1.0,
+                                   description="Knee extension of the right rider")
+    height_left: _rider("Left")[0]
+    mass_left: _rider("Left")[1]
+    height_right: _rider("Right")[0]
+    mass_right: _rider("Right")[1]
+
+    def core_fields(self):
+        out = {"seconds": self.seconds, "extension": self.extension, "seed": self.seed,
+               "height_left": self.height_left, "mass_left": self.mass_left,
+               "height_right": self.height_right, "mass_right": self.mass_right}
+        if self.per_rider:
+            out.update(extension_left=self.extension_left, extension_right=self.extension_right)
+        return out
+
+
+class UnicycleSettings(CommonSettings, bpy.types.PropertyGroup):
+    seconds: FloatProperty(name="Seconds", description="Clip length in simulated seconds (0 < S <= 3600)",
+                           default=15.0, min=0.0, soft_min=1.0, max=3600.0)
+    mode: EnumProperty(name="Mode", default="POSITION", items=[
+        ("POSITION", "Position", "Ride to a target position"),
+        ("VELOCITY", "Velocity", "Hold a target speed"),
+        ("SCHEDULE", "Schedule", "Switch between position and velocity targets over time")])
+    target_x: FloatProperty(name="Target X", description="Position control: ride to x metres from the start",
+                            default=5.0, unit="LENGTH")
+    target_speed: FloatProperty(name="Target Speed", description="Velocity control: hold this speed, m/s "
+                                "(at most 3 either way)", default=1.0, soft_min=-3.0, soft_max=3.0)
+    schedule: StringProperty(name="Schedule", default="x=3:8,v=-0.5:8",
+                             description='Targets with durations in seconds, e.g. "x=5:10,v=1.0:10"')
+    max_speed: FloatProperty(name="Max Speed", description="The fastest position control may ride, m/s",
+                             default=1.0, min=0.0, soft_max=3.0)
+    drive: EnumProperty(name="Drive", default="legs", items=[
+        ("legs", "Legs", "The legs push the pedals (no motor at the hub)"),
+        ("hub", "Hub Motor", "A torque source at the wheel, the legs placed kinematically (for comparison)")])
+    height: FloatProperty(name="Rider Height", description="The rider's height in metres", default=1.75,
+                          soft_min=0.9, soft_max=2.2, unit="LENGTH")
+    mass: FloatProperty(name="Rider Mass", description="The rider's mass in kg", default=75.0,
+                        soft_min=12.0, soft_max=160.0)
+
+    def core_fields(self):
+        out = {"seconds": self.seconds, "max_speed": self.max_speed, "drive": self.drive,
+               "height": self.height, "mass": self.mass, "seed": self.seed}
+        key, value = {"POSITION": ("target_x", self.target_x), "VELOCITY": ("target_speed", self.target_speed),
+                      "SCHEDULE": ("schedule", self.schedule)}[self.mode]
+        out[key] = value
+        return out
+
+
 class ActiveMotionSettings(bpy.types.PropertyGroup):
     swing: PointerProperty(type=SwingSettings)
+    seesaw: PointerProperty(type=SeesawSettings)
+    unicycle: PointerProperty(type=UnicycleSettings)
 
 
 def register_scene():
@@ -45,4 +110,5 @@ def unregister_scene():
     del bpy.types.Scene.active_motion
 
 
-CLASSES = [SwingSettings, ActiveMotionSettings]
+CLASSES = [SwingSettings, SeesawSettings, UnicycleSettings, ActiveMotionSettings]
+TASKS = ("swing", "seesaw", "unicycle")

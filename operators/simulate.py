@@ -142,4 +142,18 @@ class ACTIVE_MOTION_OT_simulate_swing(SimulateTask, bpy.types.Operator):
     task = "swing"
 
 
-CLASSES = [ACTIVE_MOTION_OT_simulate_swing]
+class ACTIVE_MOTION_OT_simulate_seesaw(SimulateTask, bpy.types.Operator):
+    """Simulate two riders bouncing the seesaw and bake them into keyframed actions"""
+    bl_idname = "active_motion.simulate_seesaw"
+    bl_label = "Simulate Seesaw"
+    task = "seesaw"
+
+
+class ACTIVE_MOTION_OT_simulate_unicycle(SimulateTask, bpy.types.Operator):
+    """Simulate the rider balancing and pedalling the unicycle and bake it into keyframed actions"""
+    bl_idname = "active_motion.simulate_unicycle"
+    bl_label = "Simulate Unicycle"
+    task = "unicycle"
+
+
+CLASSES = [ACTIVE_MOTION_OT_simulate_swing, ACTIVE_MOTION_OT_simulate_seesaw, ACTIVE_MOTION_OT_simulate_unicycle]

@@ -149,6 +149,11 @@ except Exception as ex:
     report["install_error"] = str(ex)
 report["addons"] = list(bpy.context.preferences.addons.keys())
 report["operators"] = dir(bpy.ops.active_motion)
+if "simulate_swing" in report["operators"]:
+    scene = bpy.context.scene
+    scene.active_motion.swing.seconds = 2.0
+    report["simulate_swing"] = sorted(bpy.ops.active_motion.simulate_swing())
+    report["baked"] = sorted(o.name for o in scene.objects if o.type == "ARMATURE")
 try:
     import mujoco
     report["mujoco_file"] = os.path.realpath(mujoco.__file__)
@@ -205,6 +210,10 @@ def test_extension_installs_and_enables_in_clean_blender(dist, tmp_path):
     report = install_in_clean_blender(zip_path(dist, "linux-x64"), tmp_path / "home")
     assert report["install_error"] is None, report["log"]
     assert any(key.endswith("active_motion") for key in report["addons"]), report["addons"]
-    for task in ("swing", "seesaw", "juggle", "unicycle"):
+    from active_motion.controllers import tasks
+
+    for task in tasks.available():
         assert f"simulate_{task}" in report["operators"], report["operators"]
+    assert report["simulate_swing"] == ["FINISHED"], report["log"]
+    assert "Swing Child" in report["baked"]
     assert_mujoco_from_extension(report)

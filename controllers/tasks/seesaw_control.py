@@ -13,14 +13,11 @@ from ..fsm import Machine, State, Transition
 from ..servo import Gains, ServoBank
 
 STATES = ("flight", "compression", "extension")
-LEG = ("hip", "knee", "ankle")
+MACHINES = {"L": "rider_left", "R": "rider_right"}   # one machine per rider prefix
 #: N: the sole's normal force that counts as touching (the contact's spring is stretched by about 1 mm)
 TOUCH_FORCE = 1.0
 #: rad/s: knee extension speed that counts as "begins to extend" (noise on the spring is far below it)
 KNEE_TURN = 0.05
-#: s: the least time in compression: at the impact the knee servo's own set point first pulls the knee
-#: back a little before the plank's weight bends it, which is not the turn of the bounce
-MIN_COMPRESSION = 0.04
 #: rad: how far extension = 1 moves the knee spring's rest angle (toward straight)
 KNEE_STROKE = np.radians(60.0)
 
@@ -38,18 +35,14 @@ class Rider:
         self.touch = int(model.sensor_adr[model.sensor(f"{prefix}_touch").id])
         actuator = model.actuator(f"{prefix}_knee").id
         self.stiff = Gains(float(model.actuator_gainprm[actuator, 0]), float(-model.actuator_biasprm[actuator, 2]))
-        self.obs = {"touch": 0.0, "knee_v": 0.0, "in_state": 0.0}
-        self.since = 0.0
-        self.machine = Machine(f"rider_{'left' if prefix == 'L' else 'right'}", [State(s, s) for s in STATES],
-                               self._transitions(), initial="flight")
+        self.obs = {"touch": 0.0, "knee_v": 0.0}
+        self.machine = Machine(MACHINES[prefix], [State(s, s) for s in STATES], self._transitions(), initial="flight")
 
     @staticmethod
     def _transitions():
         return [
             Transition("flight", "compression", lambda o: o["touch"] > TOUCH_FORCE, "the foot touches the ground"),
-            Transition("compression", "extension",
-                       lambda o: o["in_state"] > MIN_COMPRESSION and o["knee_v"] < -KNEE_TURN,
-                       "the knee begins to extend"),
+            Transition("compression", "extension", lambda o: o["knee_v"] < -KNEE_TURN, "the knee begins to extend"),
             Transition("extension", "flight", lambda o: o["touch"] <= 0.0, "the foot leaves the ground"),
         ]
 
@@ -60,17 +53,16 @@ class Rider:
         d, o = self.data, self.obs
         o["touch"] = d.sensordata[self.touch]
         o["knee_v"] = d.qvel[self.knee_v]
-        o["in_state"] = t - self.since
         before = self.machine.current
         new = self.machine.step(o, t)
         if new is None:
             return
-        self.since = t
         self.events.append({"t": round(t, 6), "kind": "state", "machine": self.machine.name, "from": before,
                             "to": new.name})
         self._apply(new.law)
 
     def _apply(self, law):
+        """The state's control law: the posture's set points, and the knee's gains and rest angle."""
         p, knee = self.prefix, f"{self.prefix}_knee"
         self.servos.apply({f"{p}_{j}": q for j, q in self.posture.items()})
         if law == "flight":
@@ -82,6 +74,8 @@ class Rider:
 
 
 class SeesawController:
+    """Both riders' machines, and the contract's seesaw signals (index 0 the left rider, 1 the right)."""
+
     signal_shapes = {"sig_plank_angle": (), "sig_contact": (2,), "sig_knee": (2,)}
 
     def __init__(self, model, data, postures, springs, extensions):

@@ -3,25 +3,28 @@
 The plank (3.05 m, physics_facts section 4) turns on an unactuated hinge about y, 0.64 m above the
 ground, so its ends reach the ground at 25 degrees. Positive `plank_pivot` lowers the right (+x) end.
 Each rider sits on the plank (the pelvis rides with it, held by the seat) facing the pivot, and has
-rotary joints at the waist, shoulder, elbow, hip, knee and ankle, all about y; each drawn limb stands for
-the pair. Body, joint, site and actuator names carry the rider's prefix, "L_" or "R_".
+rotary joints at the waist, shoulder, elbow, hip, knee and ankle, all about y; each limb stands for the
+pair (drawn as two legs straddling the plank). Body, joint, site and actuator names carry the rider's
+prefix, "L_" or "R_".
 
 Hands on handles: a soft `connect` equality between each palm and its handle, as the swing's grip. A soft
 equality is MuJoCo's implicit spring and damper along each axis (time constant 10 ms, damping ratio 1),
 the paper's springs and dampers at the handles, and being implicit it is stable at the 1 ms step, where an
 explicit spring as stiff, written in Python, would need a smaller step and a Python call every step.
 
-Foot and ground: a MuJoCo soft contact between a sphere at the ball of each foot and the ground plane.
-It is the paper's two orthogonal pairs of springs and dampers: the normal pair is the contact's implicit
-spring-damper (time constant `GROUND_SOLREF`, critically damped, stretched by the foot's penetration), the
-tangential pair is the contact's friction row, which holds the foot where it touched down (a friction
-coefficient well above what the push needs, and friction rows made stiff with `IMPRATIO`, so the foot
-sticks). MuJoCo creates the contact at the
-physics step the foot touches and removes it at the step it leaves, so the springs connect at touchdown
-and disconnect at lift-off with no Python between control ticks; an equality to a mocap anchor switched by
-`eq_active` could only switch at the control rate, would pull the foot down until Python noticed the
-lift-off, and needs a second contact anyway to find the touchdown.
+Foot and ground: a MuJoCo soft contact between a sphere at the ball of each foot and the ground plane
+stands for the paper's two orthogonal pairs of springs and dampers. The normal pair is the contact's
+implicit spring-damper (`GROUND_SOLREF`: 10 ms, critically damped), stretched by the foot's penetration;
+the tangential pair is the contact's friction, which holds the sole where it touched down: the friction
+coefficient is well above what a push needs and the friction rows are made stiff (`IMPRATIO`), so a
+planted sole moves only by the rolling of its 2 cm sphere. MuJoCo makes the contact at the physics step
+the foot touches and drops it at the step the foot leaves, so the springs connect at touchdown and
+disconnect at lift-off, exactly, with no Python between control ticks. The alternative, a weld to a mocap
+anchor switched on by `eq_active`, could switch only at the control rate, would hold the foot down until
+Python noticed the lift-off, and would still need a contact to find the touchdown.
 """
+from dataclasses import replace
+
 import mujoco
 import numpy as np
 
@@ -48,6 +51,7 @@ FOOT_CONTACT = 0.02       # m, radius of the contact sphere at the ball of the f
 BALL_OF_FOOT = 0.72       # the metatarsal heads, as a fraction of the foot from the heel
 GROUND_BITS, FOOT_BITS = 1, 2  # collision bits: feet touch the ground, never each other
 SIDES = {"L": -1.0, "R": 1.0}  # rider prefix -> the side of the pivot (x sign) the rider sits on
+LEG_APART = PLANK_HALF[1] + 0.04   # m, each drawn leg's distance from the midline: clear of the plank's edge
 
 #: joint: (kind for strength and range, natural frequency rad/s, damping ratio). The legs are stiff
 #: enough to place the foot in flight; the knee is softened to a spring by the controller on the ground.
@@ -58,7 +62,7 @@ SERVOS = {
     "shoulder": ("shoulder", 2 * np.pi * 2.0, 1.0),
     "elbow": ("elbow", 2 * np.pi * 2.0, 1.0),
     "hip": ("hip", 2 * np.pi * 3.0, 1.0),
-    "knee": ("knee", 2 * np.pi * 3.0, 1.0),
+    "knee": ("knee", 2 * np.pi * 5.0, 1.0),
     "ankle": ("ankle", 2 * np.pi * 14.0, 1.0),
 }
 #: joint: the segments it moves, distal to it (its servo is tuned to their inertia)
@@ -147,6 +151,7 @@ def _rider(spec, rig, plank, human, prefix, seat):
     foot = segment_body(rig, shank, p + "foot", s["foot"], (-0.2 * s["foot"].length, 0, -s["shank"].length),
                         (1, 0, 0), "ellipsoid")
     _sole(rig, foot, p, s["foot"])
+    _straddle(rig, [b.name for b in (thigh, shank, foot)])
     rig.characters[CHARACTERS[prefix]] += [b.name for b in (pelvis, torso, head, upper_arm, forearm, hand,
                                                             thigh, shank, foot)]
     for body, joint, axis in ((torso, "waist", Y_BACK), (upper_arm, "shoulder", Y_FWD), (forearm, "elbow", Y_FWD),
@@ -170,6 +175,25 @@ def _sole(rig, foot, p, seg):
     site.size = np.array([FOOT_CONTACT * 1.5, 0, 0])
 
 
+def _straddle(rig, names):
+    """Draw each planar leg as the pair it stands for, one either side of the plank (drawing only)."""
+    for name in names:
+        rig.shapes[name] = [replace(sh, size=_one_limb(sh), pos=(sh.pos[0], side * LEG_APART, sh.pos[2]))
+                            for side in (-1, 1) for sh in rig.shapes[name]]
+
+
+def _one_limb(shape):
+    """The shape's size for one limb of the pair: the cross-section shrinks, the length stays."""
+    thin = 2 ** -0.5  # the pair's drawn radius is sqrt(2) times one limb's (bodies.Segment.scaled)
+    size = list(shape.size)
+    if shape.kind in ("cone", "cylinder"):
+        return tuple(v * thin for v in size[:-1]) + (size[-1],)
+    if shape.kind in ("ellipsoid", "box"):
+        longest = int(np.argmax(size))
+        return tuple(v if i == longest else v * thin for i, v in enumerate(size))
+    return shape.size
+
+
 def _touch_sensor(spec, prefix):
     """The normal force on the sole: the controller's "foot on the ground"."""
     sensor = spec.add_sensor()
@@ -180,6 +204,7 @@ def _touch_sensor(spec, prefix):
 
 
 def _grip(spec, prefix):
+    """The palm held to its handle by the soft connect (see the module's docstring)."""
     eq = spec.add_equality()
     eq.name = f"{prefix}_grip"
     eq.type = mujoco.mjtEq.mjEQ_CONNECT

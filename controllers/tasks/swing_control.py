@@ -28,9 +28,15 @@ START_DWELL = 0.5
 #: limbs over a good part of a second, not in a step (a stepped set point whips the light links at
 #: thousands of deg/s)
 RAMP = 0.8
+#: per-joint ramp seconds where they differ from `RAMP`: the legs are light and far from the seat, so
+#: a fast leg swing whips the shank and foot; the arms and trunk carry the pump and may move faster
+JOINT_RAMP = {}
 #: the first move, from the release pose, is slower still: the body starts from rest and the whole swing
 #: answers it (a fast first move whips the legs hardest)
 START_RAMP = 0.8
+#: per-joint ramp seconds where they differ from `RAMP`: the legs are light and far from the seat, so
+#: a fast leg swing whips the shank and foot; the arms and trunk carry the pump and may move faster
+JOINT_RAMP = {}
 POSTURES_DEG = {
     # joint set points in degrees, flexion positive; the shoulder is solved so the hands reach the rope.
     # Wide but inside the range of motion (limits.ROM_DEG): lying back with the legs stretched up and the
@@ -156,7 +162,10 @@ class SwingController:
             jitter = self.rng.normal(0.0, np.radians(3.0) * self.variation, len(target))
             target = {k: v + j for (k, v), j in zip(target.items(), jitter)}
         goal = np.array([target[name] for name in self.servos.ids])
-        duration = START_RAMP if t < START_DWELL else RAMP
+        if t < START_DWELL:
+            duration = np.full(len(goal), START_RAMP)
+        else:
+            duration = np.array([JOINT_RAMP.get(name, RAMP) for name in self.servos.ids])
         self._ramp = (t, duration, self.data.ctrl[self._ids].copy(), goal)
         self._advance_ramp(t)
 
@@ -165,9 +174,9 @@ class SwingController:
         if self._ramp is None:
             return
         t0, duration, begin, goal = self._ramp
-        s = min(max((t - t0) / duration, 0.0), 1.0)
+        s = np.clip((t - t0) / duration, 0.0, 1.0)
         self.data.ctrl[self._ids] = begin + (goal - begin) * (s ** 3 * (10.0 - 15.0 * s + 6.0 * s * s))
-        if s >= 1.0:
+        if s.min() >= 1.0:
             self._ramp = None
 
     derived_signals = ("sig_swing_angle", "sig_knee", "sig_knee_desired", "sig_elbow", "sig_elbow_desired",

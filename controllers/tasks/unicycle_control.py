@@ -30,12 +30,13 @@ import numpy as np
 from ..fsm import Machine, State, Transition
 from .unicycle_model import PHASE, SIDES
 
-K_PHI = 548.0      # N m / rad
-K_PHIDOT = 144.0   # N m s / rad
-K_XDOT = -84.0     # N s
-K_X = 0.8          # 1/s: desired speed per metre of position error
+K_PHI = 782.0      # N m / rad
+K_PHIDOT = 229.0   # N m s / rad
+K_XDOT = -168.0    # N s
+K_X = 0.87         # 1/s: desired speed per metre of position error
 G = 9.81
 PRELOAD = 150.0
+GRIP = 1.0         # across / pressing the force plan keeps to (the pedal's cradle gives up at 1.7)
 ACCEL = 1.0        # m/s^2: the desired speed moves toward each command at most this fast    # N along each lower leg; the notes' lowest pressing force with it was 117 N
 MODES = ("position", "velocity")
 COMMAND_MODE = {"x": "position", "v": "velocity"}
@@ -139,20 +140,22 @@ class UnicycleController:
         return q[self.q["stem"]] + q[self.q["wheel_axle"]] + leg["phase"]
 
     def _drive_pedals(self, tau):
-        sign = 1.0 if tau >= 0 else -1.0
         c = self.geo.crank
         legs = []
         for leg in self.legs.values():
             theta = self.crank_angle(leg)
-            cx, cz = c * math.sin(theta), c * math.cos(theta)      # the pedal from the hub
+            ux, uz = math.sin(theta), math.cos(theta)              # the crank, hub to pedal
             ex, ez = self._leg_axis(leg)                           # knee to foot: the pressing direction
-            legs.append((leg, theta, ex, ez, PRELOAD * (cz * ex - cx * ez)))
-        rest = tau - sum(item[4] for item in legs)                 # what the preloads leave to the shares
-        for leg, theta, ex, ez, _ in legs:
+            legs.append((leg, theta, ux, uz, ex, ez))
+        # the preloads' own torque on the wheel; the shares make the rest, so the wheel gets tau
+        rest = tau - sum(PRELOAD * c * (uz * ex - ux * ez) for _, _, ux, uz, ex, ez in legs)
+        sign = 1.0 if rest >= 0 else -1.0
+        for leg, theta, ux, uz, ex, ez in legs:
             lam = (0.5 + 0.5 * math.sin(theta) * sign) * rest / c
-            fx = PRELOAD * ex + lam * math.cos(theta)              # t = (cos theta, -sin theta)
-            fz = PRELOAD * ez - lam * math.sin(theta)
-            hip_torque, knee_torque = self._leg_torques(leg, fx, fz)
+            fx = PRELOAD * ex + lam * uz                           # along the tangent (cos theta, -sin theta)
+            fz = PRELOAD * ez - lam * ux
+            mu = _within_grip(fx * ex + fz * ez, fz * ex - fx * ez, ux * ex + uz * ez, uz * ex - ux * ez)
+            hip_torque, knee_torque = self._leg_torques(leg, fx + mu * ux, fz + mu * uz)
             self.data.ctrl[leg["hip"]] = hip_torque
             self.data.ctrl[leg["knee"]] = knee_torque
 
@@ -227,3 +230,24 @@ def leg_ik(dx, dz, thigh, shank, pitch):
     knee = math.pi - math.acos(max(-1.0, min(1.0, cos_knee)))
     a1 = toward + math.acos(max(-1.0, min(1.0, cos_hip)))
     return a1 + pitch, knee
+
+
+def _within_grip(along, across, u_along, u_across):
+    """How much force mu to add along the crank (which leaves the wheel's torque alone) so the foot's
+    force stays inside |across| <= GRIP along; 0 when it already is, or when no mu can do it.
+
+    `along`, `across`: the force in the lower leg's frame (across = the leg's x, here (-e_z, e_x));
+    `u_along`, `u_across`: the crank's direction in that frame.
+    """
+    lo, hi = -math.inf, math.inf
+    for side in (1.0, -1.0):          # side * (across + mu u_across) - GRIP (along + mu u_along) <= 0
+        b = side * across - GRIP * along
+        a = side * u_across - GRIP * u_along
+        if abs(a) < 1e-12:
+            if b > 0:
+                return 0.0
+        elif a > 0:
+            hi = min(hi, -b / a)
+        else:
+            lo = max(lo, -b / a)
+    return max(lo, min(hi, 0.0)) if lo <= hi else 0.0

@@ -35,7 +35,7 @@ WHEEL_MASS = 2.5       # the hardware is 3-6 kg (section 6): rim, tyre and hub .
 FRAME_MASS = 2.0       # ... and fork, seat post and seat
 LEG_EXTENSION = 0.955  # bottom pedal at 95.5% of the leg's length: "the knee slightly bent" (section 6)
 PEDAL_RADIUS = 0.02
-CRADLE = math.radians(60.0)   # face normals from the leg's axis: across force up to tan(60) = 1.7 x pressing
+CRADLE = math.radians(70.0)   # face normals from the leg axis: across force up to tan(70) = 2.7 x pressing
 PEDAL_Y = 0.09                # pedals and hips beside the midline (drawing; the model is planar)
 SIDES = ("l", "r")
 #: each pedal's crank angle from the top, forward positive, at wheel angle 0: pedals level at the start

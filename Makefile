@@ -30,10 +30,7 @@ test-real: venv
 	bash tests/real/run.sh
 
 demo: venv
-	mkdir -p out
-	$(PY) -m active_motion bake swing --scene sample_blends/swing.blend --out out/swing.blend --trace out/swing.npz
-	$(PY) -m active_motion render out/swing.blend --frame 120 --out out/swing.png --samples 32
-	$(PY) tools/plot_fig5.py out/swing.npz out/swing_fig5.png
+	bash tools/demo.sh
 
 samples: venv
 	$(PY) sample_blends/make_samples.py

@@ -35,6 +35,7 @@ K_PHIDOT = 229.0   # N m s / rad
 K_XDOT = -168.0    # N s
 K_X = 0.87         # 1/s: desired speed per metre of position error
 G = 9.81
+BIAS = False
 PRELOAD = 150.0
 GRIP = 1.0         # across / pressing the force plan keeps to (the pedal's cradle gives up at 1.7)
 ACCEL = 1.0        # m/s^2: the desired speed moves toward each command at most this fast    # N along each lower leg; the notes' lowest pressing force with it was 117 N
@@ -83,7 +84,8 @@ class UnicycleController:
                 "sole": m.site(f"sole_{side}").id, "pedal": m.body(f"pedal_{side}").id,
                 "hip": m.actuator(f"hip_{side}").id, "knee": m.actuator(f"knee_{side}").id,
                 "pelvis_q": m.jnt_qposadr[m.joint("seat_pivot").id], "phase": PHASE[side],
-                "masses": (m.body(f"thigh_{side}").mass[0], m.body(f"shank_{side}").mass[0])}
+                "masses": (m.body(f"thigh_{side}").mass[0], m.body(f"shank_{side}").mass[0]),
+                "hip_v": m.jnt_dofadr[m.joint(f"hip_{side}").id], "knee_v": m.jnt_dofadr[m.joint(f"knee_{side}").id]}
 
     def start(self):
         """Set the posture, and the first command's controls, at t = 0."""
@@ -170,6 +172,8 @@ class UnicycleController:
         foot, knee, hip = d.site_xpos[leg["sole"]], d.xpos[leg["shank"]], d.xpos[leg["thigh"]]
         moment_hip = (foot[2] - hip[2]) * fx - (foot[0] - hip[0]) * fz       # ((p_f - p_j) x F)_y
         moment_knee = (foot[2] - knee[2]) * fx - (foot[0] - knee[0]) * fz
+        if BIAS:
+            return -moment_hip + d.qfrc_bias[leg["hip_v"]], moment_knee + d.qfrc_bias[leg["knee_v"]]
         thigh_com, shank_com = d.xipos[leg["thigh"]], d.xipos[leg["shank"]]
         m_thigh, m_shank = leg["masses"]
         # gravity (0, 0, -g m) at a centre of mass r from the joint has the moment (r x F)_y = g m r_x

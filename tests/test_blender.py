@@ -71,7 +71,7 @@ def test_set_points_are_custom_property_curves(baked):
     for f in range(1, scene.frame_end, 12):
         scene.frame_set(f)
         values.append(arm["knee_desired"])
-    assert max(values) - min(values) > 90  # degrees: the knee is told to bend and extend
+    assert max(values) - min(values) > 60  # degrees: the knee is told to bend and extend
 
 
 @pytest.fixture

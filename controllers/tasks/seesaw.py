@@ -20,23 +20,29 @@ from . import seesaw_model as model_
 from .common import check_range, check_seconds
 from .seesaw_control import SeesawController
 
+#: s: the machines' rate. The contact springs act inside MuJoCo at every physics step; the machines only
+#: need to see touchdown, the knee's turn and lift-off within a small part of a stance (about 0.3 s)
 CONTROL_DT = 0.01
 SIDE_NAMES = {"L": "left", "R": "right"}
 #: degrees, flexion positive: the touchdown posture; the hip is solved (see `solve_hip`) and the knee
-#: follows it, so the shank hangs `SHANK_BEHIND_DEG` behind the seat's vertical
+#: follows it. The ankle points the toes a little so the ball of the foot lands first.
 POSTURE_DEG = {"waist": 0.0, "ankle": -20.0}
 #: the shank behind vertical: the foot swings back and up as the knee bends, so the leg moving back to
 #: this posture after a push lifts the foot off the ground instead of sweeping it through the lowest point
 SHANK_BEHIND_DEG = 20.0
 HIP_SEARCH_DEG = (25.0, 110.0)     # the hip angles the touchdown solve may choose from
-TOUCHDOWN_TILT = np.radians(7.0)   # the plank's tilt at which a foot in flight posture meets the ground
-START_TILT = np.radians(5.0)       # released at rest, one end a little down, feet off the ground
+#: the plank's tilt at which a foot in flight posture meets the ground: low enough that the bounce's
+#: height is mostly the knee spring's compression (which the extension sets), well short of the 25 degree stop
+TOUCHDOWN_TILT = np.radians(7.0)
+START_TILT = np.radians(5.0)       # released at rest, one end a little down, both feet off the ground
 #: the knee spring in compression and extension: stiffness as a fraction of the rider's leg weight
-#: torque m g l (N m/rad), and its damping as a time constant (s); both scale with the rider
+#: torque m g l (N m/rad), and its damping as a time constant (s, light: the spring must give back
+#: what it stores); both scale with the rider
 SPRING_STIFFNESS = 0.6
+SPRING_DAMPING = 0.02
+GRIP_GAP = 1e-3   # m: hands farther than this from their handles at the start cannot hold them
 #: m: the nearest a balancing rider may sit to the pivot, with room for the legs before the fulcrum
 MIN_SEAT = 0.45
-SPRING_DAMPING = 0.02
 
 
 @dataclass(frozen=True)
@@ -187,9 +193,9 @@ def pose(model, data, postures, tilt):
         data.joint(f"{prefix}_shoulder").qpos[0] = joints.get("shoulder", 0.8)
         data.joint(f"{prefix}_elbow").qpos[0] = joints.get("elbow", 0.8)
         gap = close_loop(model, data, f"{prefix}_palm", f"{prefix}_handle", [f"{prefix}_shoulder", f"{prefix}_elbow"])
-        if gap > 1e-3:
-            raise InputError(f"--height-{SIDE_NAMES[prefix]}", None,
-                             f"the hands cannot reach the handles (gap {gap * 1000:.0f} mm)")
+        if gap > GRIP_GAP:
+            option = f"--height-{SIDE_NAMES[prefix]}"
+            raise InputError(option, "this rider", f"the hands cannot reach the handles (gap {gap * 1000:.0f} mm)")
     data.joint("plank_pivot").qpos[0] = tilt
     data.ctrl[:] = [data.joint(model.actuator(i).name).qpos[0] for i in range(model.nu)]
     mujoco.mj_forward(model, data)

@@ -28,6 +28,7 @@ class Rider:
     def __init__(self, model, data, prefix, posture, spring, extension, events):
         self.prefix, self.data, self.posture, self.extension, self.events = prefix, data, posture, extension, events
         self.spring = spring
+        self.sensordata, self.qvel = data.sensordata, data.qvel   # views into MjData, read every tick
         names = [f"{prefix}_{j}" for j in posture]
         self.servos = ServoBank(model, data, names)
         knee = model.joint(f"{prefix}_knee")
@@ -50,9 +51,9 @@ class Rider:
         self._apply("flight")
 
     def control(self, t):
-        d, o = self.data, self.obs
-        o["touch"] = d.sensordata[self.touch]
-        o["knee_v"] = d.qvel[self.knee_v]
+        o = self.obs
+        o["touch"] = self.sensordata[self.touch]
+        o["knee_v"] = self.qvel[self.knee_v]
         before = self.machine.current
         new = self.machine.step(o, t)
         if new is None:
@@ -85,8 +86,9 @@ class SeesawController:
         self.riders = [Rider(model, data, p, postures[p], springs[p], extensions[p], self.events) for p in ("L", "R")]
         self.machines = [r.machine for r in self.riders]
         self.plank = int(model.jnt_qposadr[model.joint("plank_pivot").id])
-        self.touch = np.array([r.touch for r in self.riders])
-        self.knee = np.array([r.knee_q for r in self.riders])
+        self.qpos, self.sensordata = data.qpos, data.sensordata   # views into MjData, read every sample
+        self._contact, self._knee = np.zeros(2), np.zeros(2)
+        self._signals = {"sig_plank_angle": 0.0, "sig_contact": self._contact, "sig_knee": self._knee}
 
     def start(self):
         for r in self.riders:
@@ -97,6 +99,10 @@ class SeesawController:
             r.control(t)
 
     def signals(self):
-        d = self.data
-        return {"sig_plank_angle": d.qpos[self.plank], "sig_contact": d.sensordata[self.touch] > TOUCH_FORCE,
-                "sig_knee": d.qpos[self.knee]}
+        """The current signals, in arrays reused from sample to sample (the recorder copies them)."""
+        q, out = self.qpos, self._signals
+        for i, r in enumerate(self.riders):
+            self._contact[i] = self.sensordata[r.touch] > TOUCH_FORCE
+            self._knee[i] = q[r.knee_q]
+        out["sig_plank_angle"] = q[self.plank]
+        return out

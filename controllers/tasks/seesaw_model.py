@@ -25,6 +25,7 @@ Python noticed the lift-off, and would still need a contact to find the touchdow
 """
 from dataclasses import replace
 
+import os
 import mujoco
 import numpy as np
 
@@ -40,30 +41,35 @@ PLANK_TILT_STOP = np.radians(26.0)               # the ends touch the ground a l
 SEAT = 1.35               # m from the pivot: the rider's hips over the last 0.17 m of the plank
 HANDLE_AHEAD = 0.26       # handle bar ahead of the hips (plan Q5: 0.25-0.3 m from the end)
 HANDLE_HEIGHT = 0.24      # handle bar above the plank
+HANDLE_BAR = (0.015, 0.12)     # drawn bar: radius, half length across the plank (inside its sides, CPSC)
+FULCRUM_HALF = (0.12, 0.16)    # drawn stand: half length and half width
+AXLE = (0.03, 0.2)             # drawn axle: radius, half length
 HIP_ABOVE_SEAT = 0.045    # of height: the hip joint over the seat (Winter: hip 0.530 H, buttocks 0.485 H)
 LIMBS = 2                 # each planar limb is the pair
 GROUND_SOLREF = (0.01, 1.0)    # contact spring-damper: 10 ms time constant, critically damped
+GROUND_SOLIMP = tuple(float(x) for x in os.environ.get("SOLIMP", "0.9,0.95,0.001,0.5,2").split(","))
 FRICTION = 1.5            # shoe on a rubber mat is about 1; more, so the foot sticks while it pushes
 #: friction rows this many times harder than the normal one (with elliptic cones, MuJoCo's setting against
 #: creep): with the default 1 a planted sole creeps about 1 cm a stance, with 10 it moves only by rolling
 IMPRATIO = 10.0
 FOOT_CONTACT = 0.02       # m, radius of the contact sphere at the ball of the foot
-BALL_OF_FOOT = 0.72       # the metatarsal heads, as a fraction of the foot from the heel
+BALL_OF_FOOT = float(os.environ.get("BALL", "0.72"))       # the metatarsal heads, as a fraction of the foot from the heel
 GROUND_BITS, FOOT_BITS = 1, 2  # collision bits: feet touch the ground, never each other
 SIDES = {"L": -1.0, "R": 1.0}  # rider prefix -> the side of the pivot (x sign) the rider sits on
 LEG_APART = PLANK_HALF[1] + 0.04   # m, each drawn leg's distance from the midline: clear of the plank's edge
 
-#: joint: (kind for strength and range, natural frequency rad/s, damping ratio). The legs are stiff
-#: enough to place the foot in flight; the knee is softened to a spring by the controller on the ground.
-#: The ankle carries the push on the ball of the foot (about the rider's weight at 0.1 m), so its servo is
-#: tuned to that load rather than to the foot's own small inertia, which would leave it a fifth as stiff.
+#: joint: (kind for strength and range, natural frequency rad/s, damping ratio), for the flight servos.
+#: The knee is held stiffer (5 Hz) than the spring the controller makes of it on the ground, so the
+#: spring is the soft one. The ankle carries the push on the ball of the foot (about the rider's weight
+#: at 0.1 m), so its servo is tuned to that load rather than to the foot's own small inertia, which at
+#: 3 Hz would leave it a twentieth as stiff and the foot folding onto its stop.
 SERVOS = {
     "waist": ("waist", 2 * np.pi * 2.0, 1.0),
     "shoulder": ("shoulder", 2 * np.pi * 2.0, 1.0),
     "elbow": ("elbow", 2 * np.pi * 2.0, 1.0),
     "hip": ("hip", 2 * np.pi * 3.0, 1.0),
     "knee": ("knee", 2 * np.pi * 5.0, 1.0),
-    "ankle": ("ankle", 2 * np.pi * 14.0, 1.0),
+    "ankle": ("ankle", 2 * np.pi * float(os.environ.get("AHZ", "14")), 1.0),
 }
 #: joint: the segments it moves, distal to it (its servo is tuned to their inertia)
 DISTAL = {"waist": ["torso", "head"], "shoulder": ["upper_arm", "forearm", "hand"], "elbow": ["forearm", "hand"],
@@ -94,6 +100,7 @@ def build(riders, seats=None):
 
 
 def _ground(spec):
+    """The ground plane the feet touch (in the world body, so nothing of it is baked)."""
     g = spec.worldbody.add_geom()
     g.name = "ground"
     g.type = mujoco.mjtGeom.mjGEOM_PLANE
@@ -102,13 +109,21 @@ def _ground(spec):
     g.condim = 3
     g.friction = np.array([FRICTION, 0.005, 0.0001])
     g.solref = np.array(GROUND_SOLREF)
+    g.solimp = np.array(GROUND_SOLIMP)
+
+
+def _fulcrum(spec, rig):
+    """The stand and its axle (drawing only: the hinge is the plank's)."""
+    fulcrum = spec.worldbody.add_body()
+    fulcrum.name = "fulcrum"
+    half = 0.5 * PIVOT_HEIGHT
+    add_geom(rig, fulcrum, Shape("box", (*FULCRUM_HALF, half), (0, 0, half), (0, 0, 1), "metal"))
+    add_geom(rig, fulcrum, Shape("cylinder", AXLE, (0, 0, PIVOT_HEIGHT), (0, 1, 0), "metal"))
 
 
 def _plank(spec, rig):
-    fulcrum = spec.worldbody.add_body()
-    fulcrum.name = "fulcrum"
-    add_geom(rig, fulcrum, Shape("box", (0.12, 0.16, 0.5 * PIVOT_HEIGHT), (0, 0, 0.5 * PIVOT_HEIGHT), (0, 0, 1), "metal"))
-    add_geom(rig, fulcrum, Shape("cylinder", (0.03, 0.2), (0, 0, PIVOT_HEIGHT), (0, 1, 0), "metal"))
+    """The plank on `plank_pivot`, its inertia that of a uniform board."""
+    _fulcrum(spec, rig)
     plank = spec.worldbody.add_body()
     plank.name = "plank"
     plank.pos = np.array([0.0, 0.0, PIVOT_HEIGHT])
@@ -125,9 +140,9 @@ def _handle(rig, plank, prefix, seat):
     """The handle bar (a site for the grip) ahead of a rider seated `seat` from the pivot."""
     side = SIDES[prefix]
     x = side * (seat - HANDLE_AHEAD)
-    add_geom(rig, plank, Shape("cylinder", (0.015, 0.5 * HANDLE_HEIGHT), (x, 0, PLANK_TOP + 0.5 * HANDLE_HEIGHT),
-                               (0, 0, 1), "metal"))
-    add_geom(rig, plank, Shape("cylinder", (0.015, 0.12), (x, 0, PLANK_TOP + HANDLE_HEIGHT), (0, 1, 0), "metal"))
+    post = (HANDLE_BAR[0], 0.5 * HANDLE_HEIGHT)
+    add_geom(rig, plank, Shape("cylinder", post, (x, 0, PLANK_TOP + 0.5 * HANDLE_HEIGHT), (0, 0, 1), "metal"))
+    add_geom(rig, plank, Shape("cylinder", HANDLE_BAR, (x, 0, PLANK_TOP + HANDLE_HEIGHT), (0, 1, 0), "metal"))
     plank.add_site(name=f"{prefix}_handle", pos=[x, 0, PLANK_TOP + HANDLE_HEIGHT])
 
 
@@ -140,23 +155,8 @@ def _rider(spec, rig, plank, human, prefix, seat):
                           (SIDES[prefix] * seat, 0, PLANK_TOP + HIP_ABOVE_SEAT * human.height), (0, 0, 1), "ellipsoid")
     if SIDES[prefix] > 0:
         pelvis.quat = np.array([0.0, 0.0, 0.0, 1.0])  # turned half a turn about z, to face the pivot
-    torso = segment_body(rig, pelvis, p + "torso", s["torso"], (0, 0, s["pelvis"].length), (0, 0, 1), "ellipsoid")
-    head = segment_body(rig, torso, p + "head", s["head"], (0, 0, s["torso"].length), (0, 0, 1), "ellipsoid")
-    upper_arm = segment_body(rig, torso, p + "upper_arm", s["upper_arm"], (0, 0, s["torso"].length * 0.92), (0, 0, -1))
-    forearm = segment_body(rig, upper_arm, p + "forearm", s["forearm"], (0, 0, -s["upper_arm"].length), (0, 0, -1))
-    hand = segment_body(rig, forearm, p + "hand", s["hand"], (0, 0, -s["forearm"].length), (0, 0, -1), "ellipsoid")
-    hand.add_site(name=p + "palm", pos=[0, 0, -s["hand"].com_offset])
-    thigh = segment_body(rig, pelvis, p + "thigh", s["thigh"], (0.0, 0, 0.0), (0, 0, -1))
-    shank = segment_body(rig, thigh, p + "shank", s["shank"], (0, 0, -s["thigh"].length), (0, 0, -1))
-    foot = segment_body(rig, shank, p + "foot", s["foot"], (-0.2 * s["foot"].length, 0, -s["shank"].length),
-                        (1, 0, 0), "ellipsoid")
-    _sole(rig, foot, p, s["foot"])
-    _straddle(rig, [b.name for b in (thigh, shank, foot)])
-    rig.characters[CHARACTERS[prefix]] += [b.name for b in (pelvis, torso, head, upper_arm, forearm, hand,
-                                                            thigh, shank, foot)]
-    for body, joint, axis in ((torso, "waist", Y_BACK), (upper_arm, "shoulder", Y_FWD), (forearm, "elbow", Y_FWD),
-                              (thigh, "hip", Y_FWD), (shank, "knee", Y_BACK), (foot, "ankle", Y_FWD)):
-        hinge(body, p + joint, axis, rom(joint))
+    bodies = [pelvis] + _upper_body(rig, pelvis, p, s) + _legs(rig, pelvis, p, s)
+    rig.characters[CHARACTERS[prefix]] += [b.name for b in bodies]
     gains = {}
     for joint, (kind, wn, zeta) in SERVOS.items():
         limbs = 1 if joint == "waist" else LIMBS
@@ -164,12 +164,42 @@ def _rider(spec, rig, plank, human, prefix, seat):
     return gains
 
 
+def _upper_body(rig, pelvis, p, s):
+    """Torso, head and arms on the pelvis (segments `s`, names prefixed `p`), the palm site at the hand."""
+    torso = segment_body(rig, pelvis, p + "torso", s["torso"], (0, 0, s["pelvis"].length), (0, 0, 1), "ellipsoid")
+    head = segment_body(rig, torso, p + "head", s["head"], (0, 0, s["torso"].length), (0, 0, 1), "ellipsoid")
+    upper_arm = segment_body(rig, torso, p + "upper_arm", s["upper_arm"], (0, 0, s["torso"].length * 0.92), (0, 0, -1))
+    forearm = segment_body(rig, upper_arm, p + "forearm", s["forearm"], (0, 0, -s["upper_arm"].length), (0, 0, -1))
+    hand = segment_body(rig, forearm, p + "hand", s["hand"], (0, 0, -s["forearm"].length), (0, 0, -1), "ellipsoid")
+    hand.add_site(name=p + "palm", pos=[0, 0, -s["hand"].com_offset])
+    hinge(torso, p + "waist", Y_BACK, rom("waist"))
+    hinge(upper_arm, p + "shoulder", Y_FWD, rom("shoulder"))
+    hinge(forearm, p + "elbow", Y_FWD, rom("elbow"))
+    return [torso, head, upper_arm, forearm, hand]
+
+
+def _legs(rig, pelvis, p, s):
+    """Thigh, shank and foot (the pair) from the hip, with the sole's contact sphere."""
+    thigh = segment_body(rig, pelvis, p + "thigh", s["thigh"], (0.0, 0, 0.0), (0, 0, -1))
+    shank = segment_body(rig, thigh, p + "shank", s["shank"], (0, 0, -s["thigh"].length), (0, 0, -1))
+    # the foot's frame, and the ankle's axis, at the heel: a fifth of the foot behind the shank's end
+    foot = segment_body(rig, shank, p + "foot", s["foot"], (-float(os.environ.get("FBACK", "0.2")) * s["foot"].length, 0, -s["shank"].length),
+                        (1, 0, 0), "ellipsoid")
+    hinge(thigh, p + "hip", Y_FWD, rom("hip"))
+    hinge(shank, p + "knee", Y_BACK, rom("knee"))
+    hinge(foot, p + "ankle", Y_FWD, rom("ankle"))
+    _sole(rig, foot, p, s["foot"])
+    _straddle(rig, [b.name for b in (thigh, shank, foot)])
+    return [thigh, shank, foot]
+
+
 def _sole(rig, foot, p, seg):
     """The contact sphere at the ball of the foot, and the touch sensor's site around it."""
     pos = (BALL_OF_FOOT * seg.length, 0.0, FOOT_CONTACT - seg.radius)
     add_geom(rig, foot, Shape("sphere", (FOOT_CONTACT,), pos, (1, 0, 0), "skin"), collide=True,
              contype=FOOT_BITS, conaffinity=GROUND_BITS, condim=3, name=p + "sole",
-             friction=np.array([FRICTION, 0.005, 0.0001]), solref=np.array(GROUND_SOLREF))
+             friction=np.array([FRICTION, 0.005, 0.0001]), solref=np.array(GROUND_SOLREF),
+             solimp=np.array(GROUND_SOLIMP))
     site = foot.add_site(name=p + "sole", pos=list(pos))
     site.type = mujoco.mjtGeom.mjGEOM_SPHERE
     site.size = np.array([FOOT_CONTACT * 1.5, 0, 0])

@@ -88,7 +88,9 @@ def pose(model, data, joints, swing_angle):
     data.joint("shoulder").qpos[0] = 1.5
     gap = close_loop(model, data, "palm", "rope_grip", ["seat_pivot", "shoulder"])
     if gap > 1e-3:
-        raise InputError("posture", joints, f"the hands cannot reach the rope (gap {gap * 1000:.0f} mm)")
+        raise InputError("--height", round(model.body("torso").pos[2] / bodies.GEOMETRY["pelvis"][0], 2),
+                         f"a child whose hands reach the swing's rope in every posture (they miss it by "
+                         f"{gap * 1000:.0f} mm)")
     data.joint("swing_pivot").qpos[0] = swing_angle
     data.ctrl[:] = [data.joint(model.actuator(i).name).qpos[0] for i in range(model.nu)]
     mujoco.mj_forward(model, data)

@@ -15,8 +15,9 @@ from ..fsm import Machine, State, Transition
 from ..servo import ServoBank
 from .schedule import command_at
 
-#: lean once the swing passes this fraction of the last amplitude on that side; earlier than the notes'
-#: 0.9-0.95 because the servos take about 0.3 s to move the body, so the lean lands at the extreme
+#: start the next lean once the swing has climbed past this fraction of the last amplitude on that side.
+#: The notes switched at 0.9-0.95 with stepped set points; here a lean takes 0.55-0.8 s (see RAMP), about
+#: a quarter of a period, so it starts early in the climb and lands as the swing reaches the extreme
 ANTICIPATE = 0.3
 #: seconds a state is held before "nears the extreme" may fire: a pose change jerks the centre of mass
 #: (at release, and at each lean), which reverses its measured velocity for a few steps and would
@@ -27,22 +28,24 @@ START_DWELL = 0.5
 #: seconds over which a set point moves to the new posture, on a minimum-jerk path: a child swings its
 #: limbs over a good part of a second, not in a step (a stepped set point whips the light links at
 #: thousands of deg/s)
-RAMP = 0.8
+RAMP = 0.55
 #: per-joint ramp seconds where they differ from `RAMP`: the legs are light and far from the seat, so
 #: a fast leg swing whips the shank and foot; the arms and trunk carry the pump and may move faster
-JOINT_RAMP = {}
-#: the first move, from the release pose, is slower still: the body starts from rest and the whole swing
-#: answers it (a fast first move whips the legs hardest)
-START_RAMP = 0.8
-#: per-joint ramp seconds where they differ from `RAMP`: the legs are light and far from the seat, so
-#: a fast leg swing whips the shank and foot; the arms and trunk carry the pump and may move faster
-JOINT_RAMP = {}
+JOINT_RAMP = {"hip": 0.8, "knee": 0.8, "ankle": 0.8}
+#: the first move, from the release pose, is slower still, for every joint: the body starts from rest and
+#: the whole swing answers it (a fast first move whips the legs and flips the hand about the wrist)
+START_RAMP = 1.0
+#: a coasting child holds still: the servos' damping is raised while coasting, so the body's whip about
+#: the rope pivot does not trade energy with the swing (a held pose must not pump)
+COAST_DAMPING = 1.0
 POSTURES_DEG = {
     # joint set points in degrees, flexion positive; the shoulder is solved so the hands reach the rope.
     # Wide but inside the range of motion (limits.ROM_DEG): lying back with the legs stretched up and the
-    # feet pointed, then sitting up, tucking the legs and pulling hard on the rope
-    "lean_back": {"waist": -17.0, "hip": 122.0, "knee": 13.0, "ankle": -43.0, "elbow": 9.0, "wrist": 0.0},
-    "pull_in": {"waist": 22.0, "hip": 75.0, "knee": 90.0, "ankle": -2.0, "elbow": 95.0, "wrist": 10.0},
+    # feet pointed, then sitting up, swinging the thighs well down (the leg swing carries most of the pump),
+    # tucking the legs and pulling on the rope; the pull-in wrist is bent back to where the closed loop
+    # carries it, so the hand does not snap across its range when the pose changes
+    "lean_back": {"waist": -17.0, "hip": 122.0, "knee": 0.0, "ankle": -43.0, "elbow": 9.0, "wrist": 0.0},
+    "pull_in": {"waist": 22.0, "hip": 48.0, "knee": 90.0, "ankle": -2.0, "elbow": 90.0, "wrist": -20.0},
 }
 PHASES = ("behind_forward", "ahead_forward", "ahead_backward", "behind_backward")
 LAW = {"behind_forward": "lean_back", "ahead_forward": "lean_back",
@@ -72,19 +75,22 @@ class SwingController:
 
     def _machine(self):
         states = [State(p, LAW[p]) for p in PHASES] + [State("coast", None)]
-        o = self.obs
         front = lambda: ANTICIPATE * self.amp["front"] if self.amp["front"] else np.inf
-        settled = lambda o: o["in_state"] > MIN_DWELL and o["t"] > START_DWELL
         back = lambda: ANTICIPATE * self.amp["back"] if self.amp["back"] else np.inf
+        settled = lambda o: o["in_state"] > MIN_DWELL and o["t"] > START_DWELL
+        at_front = lambda o: settled(o) and (o["phidot"] < 0 or o["phi"] > front())
+        at_back = lambda o: settled(o) and (o["phidot"] > 0 or o["phi"] < -back())
+        coast = lambda o: o["command"] == "coast"
         pump = [
             Transition("behind_forward", "ahead_forward", lambda o: o["phi"] > 0, "passes the bottom"),
-            Transition("ahead_forward", "ahead_backward", lambda o: settled(o) and (o["phidot"] < 0 or o["phi"] > front()),
-                       "nears the front extreme"),
+            Transition("ahead_forward", "ahead_backward", at_front, "nears the front extreme"),
             Transition("ahead_backward", "behind_backward", lambda o: o["phi"] < 0, "passes the bottom"),
-            Transition("behind_backward", "behind_forward", lambda o: settled(o) and (o["phidot"] > 0 or o["phi"] < -back()),
-                       "nears the back extreme"),
+            Transition("behind_backward", "behind_forward", at_back, "nears the back extreme"),
         ]
-        to_coast = [Transition(p, "coast", lambda o: o["command"] == "coast", "user: coast") for p in PHASES]
+        # coasting starts at the next extreme, where the next lean would have begun: the body has finished
+        # its last move there, so the pose it holds adds nothing (cutting a lean short mid-swing would)
+        to_coast = [Transition("ahead_forward", "coast", lambda o: coast(o) and at_front(o), "user: coast"),
+                    Transition("behind_backward", "coast", lambda o: coast(o) and at_back(o), "user: coast")]
         # pumping resumes at once, in the phase the swing is in: waiting for the next extreme would lose the
         # half-cycle in progress (the held pose is often that phase's own, so nothing would change), and the
         # first extremes after a coast must already gain
@@ -95,7 +101,6 @@ class SwingController:
             Transition("coast", "behind_backward", lambda o: resume(o) and o["phi"] < 0 and o["phidot"] < 0, "user: pump"),
             Transition("coast", "behind_forward", lambda o: resume(o) and o["phi"] < 0 and o["phidot"] >= 0, "user: pump"),
         ]
-        del o
         return Machine("pump", states, to_coast + pump + from_coast, initial=PHASES[0])
 
     def start(self, start_angle):
@@ -151,6 +156,10 @@ class SwingController:
         if before == "behind_forward" and new.name == "ahead_forward":
             self.amp["back"], self._trough = getattr(self, "_trough", None), 0.0
         self._since = t
+        if "coast" in (before, new.name):
+            self.servos.scale_damping(COAST_DAMPING if new.name == "coast" else 1.0)
+        if new.name == "coast":
+            self._ramp = None  # hold the pose where it is: finishing a lean would pump
         self.events.append({"t": round(t, 6), "kind": "state", "machine": "pump", "from": before, "to": new.name})
         self._apply(new, t)
 

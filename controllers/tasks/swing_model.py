@@ -32,7 +32,7 @@ SERVOS = {
     # energy with the swing and makes a held pose (coasting) gain or lose a degree a half-cycle
     "shoulder": ("shoulder", 38.0, 2.5),
     "elbow": ("elbow", 30.0, 1.0),
-    "wrist": ("wrist", 30.0, 1.5),     # firm and overdamped: the hand is held, not whipped by the loop
+    "wrist": ("wrist", 30.0, 3.0),     # firm and heavily overdamped: the hand is held, not whipped by the loop
 }
 CHARACTER = "Swing Child"
 

@@ -35,9 +35,11 @@ K_PHIDOT = 229.0   # N m s / rad
 K_XDOT = -168.0    # N s
 K_X = 0.87         # 1/s: desired speed per metre of position error
 G = 9.81
-BIAS = False
 PRELOAD = 150.0
-GRIP = 1.0         # across / pressing the force plan keeps to (the pedal's cradle gives up at 1.7)
+GRIP = 1.3         # across / pressing the force plan keeps to (the pedal's cradle gives up at 1.7)
+PRESS_MIN = 75.0   # N: the least pressing the plan allows
+GRIP = 1.3         # across / pressing the force plan keeps to (the pedal's cradle gives up at 1.7)
+PRESS_MIN = 75.0   # N: the least pressing the plan allows
 ACCEL = 1.0        # m/s^2: the desired speed moves toward each command at most this fast    # N along each lower leg; the notes' lowest pressing force with it was 117 N
 MODES = ("position", "velocity")
 COMMAND_MODE = {"x": "position", "v": "velocity"}
@@ -84,8 +86,7 @@ class UnicycleController:
                 "sole": m.site(f"sole_{side}").id, "pedal": m.body(f"pedal_{side}").id,
                 "hip": m.actuator(f"hip_{side}").id, "knee": m.actuator(f"knee_{side}").id,
                 "pelvis_q": m.jnt_qposadr[m.joint("seat_pivot").id], "phase": PHASE[side],
-                "masses": (m.body(f"thigh_{side}").mass[0], m.body(f"shank_{side}").mass[0]),
-                "hip_v": m.jnt_dofadr[m.joint(f"hip_{side}").id], "knee_v": m.jnt_dofadr[m.joint(f"knee_{side}").id]}
+                "masses": (m.body(f"thigh_{side}").mass[0], m.body(f"shank_{side}").mass[0])}
 
     def start(self):
         """Set the posture, and the first command's controls, at t = 0."""
@@ -142,24 +143,37 @@ class UnicycleController:
         return q[self.q["stem"]] + q[self.q["wheel_axle"]] + leg["phase"]
 
     def _drive_pedals(self, tau):
+        """Each leg's share of tau, as a pedal force; what a leg cannot push goes to the other leg."""
         c = self.geo.crank
-        legs = []
-        for leg in self.legs.values():
-            theta = self.crank_angle(leg)
-            ux, uz = math.sin(theta), math.cos(theta)              # the crank, hub to pedal
-            ex, ez = self._leg_axis(leg)                           # knee to foot: the pressing direction
-            legs.append((leg, theta, ux, uz, ex, ez))
+        legs = [self._lever(leg) for leg in self.legs.values()]
         # the preloads' own torque on the wheel; the shares make the rest, so the wheel gets tau
-        rest = tau - sum(PRELOAD * c * (uz * ex - ux * ez) for _, _, ux, uz, ex, ez in legs)
+        rest = tau - sum(PRELOAD * arm_a for _, _, arm_a, _, _ in legs)
         sign = 1.0 if rest >= 0 else -1.0
-        for leg, theta, ux, uz, ex, ez in legs:
-            lam = (0.5 + 0.5 * math.sin(theta) * sign) * rest / c
-            fx = PRELOAD * ex + lam * uz                           # along the tangent (cos theta, -sin theta)
-            fz = PRELOAD * ez - lam * ux
-            mu = _within_grip(fx * ex + fz * ez, fz * ex - fx * ez, ux * ex + uz * ez, uz * ex - ux * ez)
-            hip_torque, knee_torque = self._leg_torques(leg, fx + mu * ux, fz + mu * uz)
+        plans = []
+        for leg, theta, arm_a, arm_b, _ in legs:
+            lam = (0.5 + 0.5 * math.sin(theta) * sign) * rest / c      # newtons along the crank's tangent
+            plans.append(pedal_force(PRELOAD + lam * arm_a / c, lam * arm_b / c, arm_a, arm_b))
+        for i, j in ((0, 1), (1, 0)):                                   # a leg's shortfall to the other
+            if plans[i][2] and not plans[j][2]:
+                a, b, _, short = plans[j]
+                lam = short / c
+                a, b = a + lam * legs[i][2] / c, b + lam * legs[i][3] / c
+                plans[i] = pedal_force(plans[i][0] + lam * legs[i][2] / c, plans[i][1] + lam * legs[i][3] / c,
+                                       legs[i][2], legs[i][3])
+        for (leg, _, _, _, ((ex, ez), (nx, nz))), (along, across, _, _) in zip(legs, plans):
+            hip_torque, knee_torque = self._leg_torques(leg, along * ex + across * nx, along * ez + across * nz)
             self.data.ctrl[leg["hip"]] = hip_torque
             self.data.ctrl[leg["knee"]] = knee_torque
+
+    def _lever(self, leg):
+        """(leg, theta, A, B, axes): the wheel torque per newton pressing along the lower leg (A) and
+        across it (B), A = (c x e)_y and B = (c x n)_y, with e the leg's axis from knee to foot and
+        n = (-e_z, e_x) across it."""
+        theta = self.crank_angle(leg)
+        cx, cz = self.geo.crank * math.sin(theta), self.geo.crank * math.cos(theta)
+        ex, ez = self._leg_axis(leg)
+        nx, nz = -ez, ex
+        return leg, theta, cz * ex - cx * ez, cz * nx - cx * nz, ((ex, ez), (nx, nz))
 
     def _leg_axis(self, leg):
         r = self.data.xmat[leg["shank"]]      # the shank's -z is its axis from knee to foot
@@ -172,8 +186,6 @@ class UnicycleController:
         foot, knee, hip = d.site_xpos[leg["sole"]], d.xpos[leg["shank"]], d.xpos[leg["thigh"]]
         moment_hip = (foot[2] - hip[2]) * fx - (foot[0] - hip[0]) * fz       # ((p_f - p_j) x F)_y
         moment_knee = (foot[2] - knee[2]) * fx - (foot[0] - knee[0]) * fz
-        if BIAS:
-            return -moment_hip + d.qfrc_bias[leg["hip_v"]], moment_knee + d.qfrc_bias[leg["knee_v"]]
         thigh_com, shank_com = d.xipos[leg["thigh"]], d.xipos[leg["shank"]]
         m_thigh, m_shank = leg["masses"]
         # gravity (0, 0, -g m) at a centre of mass r from the joint has the moment (r x F)_y = g m r_x
@@ -255,3 +267,30 @@ def _within_grip(along, across, u_along, u_across):
         else:
             lo = max(lo, -b / a)
     return max(lo, min(hi, 0.0)) if lo <= hi else 0.0
+
+
+def pedal_force(along, across, arm_a, arm_b):
+    """(along, across, ok, shortfall): the foot's force on its pedal in the lower leg's frame, moved along
+    the crank (which leaves its torque alone) until it presses at least PRESS_MIN and keeps
+    |across| <= GRIP along, inside the cradle's grip. `arm_a`, `arm_b`: wheel torque per newton along and
+    across. When no force on that line can, it takes the region's nearest corner, and `shortfall` is the
+    torque it leaves for the other leg.
+    """
+    torque = along * arm_a + across * arm_b
+    da, db = -arm_b, arm_a                    # the crank's direction in the leg's frame (times its length)
+    lo, hi = -math.inf, math.inf
+    for const, slope in ((PRESS_MIN - along, -da), (across - GRIP * along, db - GRIP * da),
+                         (-across - GRIP * along, -db - GRIP * da)):
+        if abs(slope) < 1e-12:                # const + slope mu <= 0
+            if const > 0:
+                lo, hi = math.inf, -math.inf
+        elif slope > 0:
+            hi = min(hi, -const / slope)
+        else:
+            lo = max(lo, -const / slope)
+    if lo <= hi:
+        mu = max(lo, min(hi, 0.0))
+        return along + mu * da, across + mu * db, True, 0.0
+    corners = [(PRESS_MIN, GRIP * PRESS_MIN), (PRESS_MIN, -GRIP * PRESS_MIN)]
+    a, b = min(corners, key=lambda ab: abs(ab[0] * arm_a + ab[1] * arm_b - torque))
+    return a, b, False, torque - (a * arm_a + b * arm_b)

@@ -35,14 +35,15 @@ WHEEL_MASS = 2.5       # the hardware is 3-6 kg (section 6): rim, tyre and hub .
 FRAME_MASS = 2.0       # ... and fork, seat post and seat
 LEG_EXTENSION = 0.955  # bottom pedal at 95.5% of the leg's length: "the knee slightly bent" (section 6)
 PEDAL_RADIUS = 0.02
-CRADLE = math.radians(70.0)   # face normals from the leg axis: across force up to tan(70) = 2.7 x pressing
+CRADLE = math.radians(60.0)   # face normals from the leg axis: across force up to tan(60) = 1.7 x pressing
 PEDAL_Y = 0.09                # pedals and hips beside the midline (drawing; the model is planar)
 SIDES = ("l", "r")
 #: each pedal's crank angle from the top, forward positive, at wheel angle 0: pedals level at the start
 PHASE = {"l": math.pi / 2, "r": -math.pi / 2}
 #: solref (time constant s, damping ratio): stiff, critically damped, at least twice the 1 ms step
 SOLREF = {"roll": (0.01, 1.0), "ground": (0.01, 1.0), "pedal": (0.01, 1.0)}
-SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
+SOLIMP = {"roll": (0.95, 0.99, 0.001, 0.5, 2.0), "ground": (0.95, 0.99, 0.001, 0.5, 2.0),
+          "pedal": (0.9, 0.95, 0.005, 0.5, 2.0)}
 HUB_TORQUE = 300.0            # the hub motor's cap (--drive hub), N m
 CHARACTER = "Unicycle Rider"
 
@@ -194,7 +195,7 @@ def _pair(spec, geom1, geom2, kind):
     p = spec.add_pair(geomname1=geom1, geomname2=geom2, condim=1)
     p.name = f"{geom1}-{geom2}"
     p.solref = np.array(SOLREF[kind])
-    p.solimp = np.array(SOLIMP)
+    p.solimp = np.array(SOLIMP[kind])
     return p
 
 
@@ -207,7 +208,7 @@ def _rolling(spec, geo):
     eq = spec.add_equality(name="rolling", type=mujoco.mjtEq.mjEQ_TENDON, objtype=mujoco.mjtObj.mjOBJ_TENDON)
     eq.name1 = "rolled"
     eq.solref = np.array(SOLREF["roll"])
-    eq.solimp = np.array(SOLIMP)
+    eq.solimp = np.array(SOLIMP["roll"])
 
 
 def _motor(spec, joint, caps, name=None):

@@ -1,0 +1,379 @@
+"""The driver: runs inside a windowed Blender (`blender --python tests/real/driver.py -- --io DIR`).
+
+It is the test's eyes inside Blender. The pilot (tests/real/pilot.py) clicks and types with xdotool, and
+asks the driver what Blender now shows, through files:
+
+    DIR/cmd-0007.json     {"op": "state"}           written by the pilot
+    DIR/reply-0007.json   {"ok": true, ...}         written by the driver (atomically) once it has run
+
+A timer (`bpy.app.timers`) polls DIR every few milliseconds, so every answer is given from Blender's own
+event loop, between the events the pilot's clicks and keys caused. The driver never clicks: what it does
+itself is only what a user would do with a menu or a field (open the sidebar, set a setting and push
+an undo step, save), and each reply says what it did.
+
+While a Simulate operator runs modally, the driver also records what the operator shows in the status
+bar (workspace.status_text_set, observed and passed on unchanged) and the operator's own state.
+"""
+import hashlib
+import json
+import os
+import sys
+import time
+import traceback
+
+import bpy
+
+ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+IO = ARGS[ARGS.index("--io") + 1] if "--io" in ARGS else "/work/out/real/ui/io"
+POLL_S = 0.02
+
+
+def write_json(path, data):
+    tmp = f"{path}.tmp"
+    with open(tmp, "w") as f:
+        json.dump(data, f, indent=1, sort_keys=True, default=str)
+    os.replace(tmp, path)
+
+
+# ---------------------------------------------------------------- what the status bar is told
+
+STATUS = {"last": None, "history": []}
+_status_text_set = bpy.types.WorkSpace.status_text_set
+
+
+def _observed_status_text_set(self, text):
+    """WorkSpace.status_text_set, unchanged, with each text recorded (the status bar has no getter)."""
+    STATUS["last"] = text if isinstance(text, str) or text is None else repr(text)
+    STATUS["history"].append((round(time.time(), 3), STATUS["last"]))
+    del STATUS["history"][:-200]
+    return _status_text_set(self, text)
+
+
+bpy.types.WorkSpace.status_text_set = _observed_status_text_set
+
+
+# ---------------------------------------------------------------- reading the screen
+
+def window():
+    return bpy.context.window_manager.windows[0]
+
+
+def view3d(win=None):
+    """(area, its WINDOW region, its UI region, its space) of the largest 3D viewport."""
+    win = win or window()
+    areas = [a for a in win.screen.areas if a.type == "VIEW_3D"]
+    if not areas:
+        return None, None, None, None
+    area = max(areas, key=lambda a: a.width * a.height)
+    regions = {r.type: r for r in area.regions}
+    return area, regions.get("WINDOW"), regions.get("UI"), area.spaces.active
+
+
+def rect(thing):
+    return {"x": thing.x, "y": thing.y, "width": thing.width, "height": thing.height}
+
+
+def running_operators(win=None):
+    win = win or window()
+    return [op.bl_idname for op in win.modal_operators]
+
+
+def _simulate_operator(win=None):
+    win = win or window()
+    for op in win.modal_operators:
+        if op.bl_idname.startswith("ACTIVE_MOTION_OT_simulate"):
+            return op
+    return None
+
+
+def geometry():
+    """Window, areas and regions in Blender's window coordinates (origin bottom left), and the UI scale."""
+    win = window()
+    prefs = bpy.context.preferences
+    area, main, ui, space = view3d(win)
+    out = {
+        "window": rect(win),
+        "ui_scale": prefs.system.ui_scale,
+        "pixel_size": prefs.system.pixel_size,
+        "widget_unit": round(18 * prefs.system.ui_scale) + 2 * prefs.system.pixel_size,
+        "areas": [dict(rect(a), type=a.type, regions=[dict(rect(r), type=r.type, alignment=r.alignment)
+                                                     for r in a.regions if r.width > 1 and r.height > 1])
+                  for a in win.screen.areas],
+        "view3d": None,
+    }
+    if area is not None:
+        out["view3d"] = {
+            "area": rect(area), "window_region": rect(main) if main else None,
+            "sidebar_shown": bool(space.show_region_ui),
+            "sidebar": dict(rect(ui), alignment=ui.alignment,
+                            active_panel_category=ui.active_panel_category) if ui else None,
+        }
+    return out
+
+
+def state():
+    win = window()
+    op = _simulate_operator(win)
+    _, _, ui, _ = view3d(win)
+    out = {
+        "time": time.time(),
+        "running": running_operators(win),
+        "simulating": op is not None,
+        "status_text": STATUS["last"],
+        "active_panel_category": ui.active_panel_category if ui else None,
+        "is_dirty": bpy.data.is_dirty,
+        "filepath": bpy.data.filepath,
+        "undo_steps": _undo_steps(),
+    }
+    if op is not None:
+        runner = getattr(op, "runner", None)
+        out["operator"] = {"idname": op.bl_idname, "fraction": getattr(runner, "fraction", None),
+                           "done": getattr(runner, "done", None)}
+    return out
+
+
+def _undo_steps():
+    try:
+        return len(bpy.context.window_manager.operators)
+    except Exception:  # noqa: BLE001 - a report, never a failure of its own
+        return None
+
+
+# ---------------------------------------------------------------- the scene, as JSON
+
+def _round(values, nd=5):
+    return [round(float(v), nd) for v in values]
+
+
+def _fcurves(action):
+    """Every F-curve of an action: `action.fcurves` (4.2/4.3) or the channelbags of its layers (4.4+)."""
+    if hasattr(action, "layers") and len(action.layers):
+        for layer in action.layers:
+            for strip in layer.strips:
+                for bag in getattr(strip, "channelbags", []):
+                    yield from bag.fcurves
+        return
+    yield from getattr(action, "fcurves", [])
+
+
+def action_summary(action):
+    curves = list(_fcurves(action))
+    digest = hashlib.sha1()
+    keys = 0
+    first = last = None
+    for fc in sorted(curves, key=lambda c: (c.data_path, c.array_index)):
+        n = len(fc.keyframe_points)
+        keys += n
+        co = [0.0] * (2 * n)
+        fc.keyframe_points.foreach_get("co", co)
+        digest.update(f"{fc.data_path}[{fc.array_index}]".encode())
+        digest.update(json.dumps(_round(co, 4)).encode())
+        if n:
+            first = co[0] if first is None else min(first, co[0])
+            last = co[-2] if last is None else max(last, co[-2])
+    return {"fcurves": len(curves), "keyframes": keys, "frame_range": [first, last],
+            "digest": digest.hexdigest(), "users": action.users}
+
+
+def scene_dump():
+    """Objects, actions, frame range and the Active Motion settings of the current scene."""
+    scene = bpy.context.scene
+    objects = {}
+    for ob in bpy.data.objects:
+        ad = ob.animation_data
+        objects[ob.name] = {
+            "type": ob.type,
+            "data": ob.data.name if ob.data else None,
+            "parent": ob.parent.name if ob.parent else None,
+            "parent_bone": ob.parent_bone or None,
+            "collections": sorted(c.name for c in ob.users_collection),
+            "in_scene": ob.name in scene.objects,
+            "matrix_world": [_round(row, 4) for row in ob.matrix_world],
+            "action": ad.action.name if ad and ad.action else None,
+            "bones": len(ob.data.bones) if ob.type == "ARMATURE" else None,
+            "active_motion": ob.get("active_motion"),
+        }
+    settings = {}
+    am = getattr(scene, "active_motion", None)
+    if am is not None:
+        for task in am.bl_rna.properties.keys():
+            if task == "rna_type":
+                continue
+            group = getattr(am, task)
+            settings[task] = {k: _plain(getattr(group, k)) for k in group.bl_rna.properties.keys()
+                              if k not in ("rna_type", "name")}
+    return {
+        "scene": scene.name,
+        "frame_start": scene.frame_start, "frame_end": scene.frame_end,
+        "fps": scene.render.fps / scene.render.fps_base,
+        "objects": objects,
+        "actions": {a.name: action_summary(a) for a in bpy.data.actions},
+        "collections": sorted(c.name for c in bpy.data.collections),
+        "settings": settings,
+    }
+
+
+def _plain(value):
+    if isinstance(value, float):
+        return round(value, 6)
+    if isinstance(value, (int, str, bool)) or value is None:
+        return value
+    return str(value)
+
+
+def pose_sample(frames):
+    """World head positions of every bone of every armature at `frames` (the animation, as evaluated)."""
+    scene = bpy.context.scene
+    keep = scene.frame_current
+    out = {}
+    for f in frames:
+        scene.frame_set(f)
+        for ob in scene.objects:
+            if ob.type == "ARMATURE":
+                for pb in ob.pose.bones:
+                    out[f"{f}:{ob.name}:{pb.name}"] = _round(ob.matrix_world @ pb.head, 4)
+    scene.frame_set(keep)
+    return out
+
+
+# ---------------------------------------------------------------- commands
+
+def cmd_hello(args):
+    return {"version": bpy.app.version_string, "python": sys.version.split()[0],
+            "background": bpy.app.background, "filepath": bpy.data.filepath,
+            "addons": sorted(bpy.context.preferences.addons.keys())}
+
+
+def cmd_geometry(args):
+    return geometry()
+
+
+def cmd_state(args):
+    return state()
+
+
+def cmd_status_history(args):
+    return {"history": STATUS["history"]}
+
+
+def cmd_open_sidebar(args):
+    """View > Sidebar (N): show the 3D viewport's sidebar (the reply comes once it has a size)."""
+    area, _, _, space = view3d()
+    space.show_region_ui = True
+    area.tag_redraw()
+    return {"sidebar_shown": space.show_region_ui}
+
+
+def cmd_hide_splash(args):
+    """Preferences > Interface > Splash Screen off, for the next start (this user config only)."""
+    bpy.context.preferences.view.show_splash = False
+    return {"show_splash": bpy.context.preferences.view.show_splash}
+
+
+def cmd_dump(args):
+    out = scene_dump()
+    if args.get("poses"):
+        out["poses"] = pose_sample(args["poses"])
+    if args.get("path"):
+        write_json(args["path"], out)
+    return out
+
+
+def cmd_set(args):
+    """Set Active Motion settings as a user typing in the fields would, with one undo step for them."""
+    group = getattr(bpy.context.scene.active_motion, args["task"])
+    for key, value in args["values"].items():
+        setattr(group, key, value)
+    bpy.ops.ed.undo_push(message="Active Motion settings")
+    return {k: _plain(getattr(group, k)) for k in args["values"]}
+
+
+def cmd_frame(args):
+    """Go to a frame and frame the baked rig in the viewport (View > Frame All), for a screenshot."""
+    scene = bpy.context.scene
+    scene.frame_set(args["frame"])
+    area, main, _, space = view3d()
+    if args.get("hide_sidebar"):
+        space.show_region_ui = False
+    if args.get("view"):
+        with bpy.context.temp_override(window=window(), area=area, region=main):
+            if args["view"] == "camera" and scene.camera is not None:
+                space.region_3d.view_perspective = "CAMERA"
+                bpy.ops.view3d.view_center_camera()
+            else:
+                bpy.ops.view3d.view_all(center=False)
+    space.shading.type = args.get("shading", space.shading.type)
+    area.tag_redraw()
+    return {"frame": scene.frame_current}
+
+
+def cmd_save(args):
+    """File > Save As, to args["path"]."""
+    bpy.ops.wm.save_as_mainfile(filepath=args["path"])
+    return {"filepath": bpy.data.filepath, "is_dirty": bpy.data.is_dirty}
+
+
+def cmd_under_pointer(args):
+    """What the sidebar has under the pointer (the hovered button), as Blender's context tells it."""
+    area, _, ui, _ = view3d()
+    out = {}
+    with bpy.context.temp_override(window=window(), area=area, region=ui):
+        for name in ("property", "button_operator", "button_prop", "button_pointer"):
+            try:
+                v = getattr(bpy.context, name, None)
+            except Exception as e:
+                v = f"error {e}"
+            if isinstance(v, tuple):
+                v = [getattr(v[0], "name", str(v[0])), v[1], v[2]] if len(v) == 3 else str(v)
+            elif v is not None and hasattr(v, "bl_rna"):
+                v = v.bl_rna.identifier
+            out[name] = v
+    return out
+
+
+def cmd_redraw(args):
+    for area in window().screen.areas:
+        area.tag_redraw()
+    return {}
+
+
+COMMANDS = {name[4:]: fn for name, fn in globals().items() if name.startswith("cmd_")}
+
+
+# ---------------------------------------------------------------- the loop
+
+class Loop:
+    def __init__(self, io):
+        self.io = io
+        self.done = set()
+        self.started = time.time()
+        os.makedirs(io, exist_ok=True)
+
+    def tick(self):
+        try:
+            names = sorted(n for n in os.listdir(self.io) if n.startswith("cmd-") and n.endswith(".json"))
+        except FileNotFoundError:
+            return POLL_S
+        for name in names:
+            if name in self.done:
+                continue
+            self.done.add(name)
+            reply = os.path.join(self.io, "reply-" + name[4:])
+            try:
+                with open(os.path.join(self.io, name)) as f:
+                    request = json.load(f)
+                result = COMMANDS[request["op"]](request.get("args", {}))
+                write_json(reply, {"ok": True, "op": request["op"], "result": result, "time": time.time()})
+            except Exception as e:  # noqa: BLE001 - every failure goes back to the pilot, with its traceback
+                write_json(reply, {"ok": False, "error": f"{type(e).__name__}: {e}",
+                                   "traceback": traceback.format_exc()})
+        return POLL_S
+
+
+def _start():
+    loop = Loop(IO)
+    write_json(os.path.join(IO, "driver-started.json"), {"time": time.time(), "pid": os.getpid()})
+    bpy.app.timers.register(loop.tick, first_interval=POLL_S, persistent=True)
+
+
+_start()

@@ -15,6 +15,9 @@ from .errors import InputError, SimulationError
 from .trace import FrameSampler, TraceRecorder, body_names, names
 
 CONTROL, TRACE, FRAME = 1, 2, 4
+#: events between looks at MuJoCo's warning counters (they only grow, so a warning is never missed, only
+#: reported up to this many events late; a diverged state is reset by MuJoCo itself meanwhile)
+WARNING_EVERY = 8
 
 
 @dataclass
@@ -114,7 +117,8 @@ class Runner:
             if target > self.step:
                 mujoco.mj_step(m, d, target - self.step)
                 self.step = target
-                self._check_warnings()
+                if self.cursor % WARNING_EVERY == 0 or self.cursor == stop - 1:
+                    self._check_warnings()
             if flag & (TRACE | FRAME):
                 mujoco.mj_kinematics(m, d)  # after mj_step, xpos still holds the previous step's frames
             if flag & TRACE:

@@ -21,17 +21,22 @@ def names(model, kind, count):
     return [mujoco.mj_id2name(model, kind, i) for i in range(count)]
 
 
+STATE = mujoco.mjtState.mjSTATE_QPOS | mujoco.mjtState.mjSTATE_QVEL | mujoco.mjtState.mjSTATE_CTRL
+
+
 class TraceRecorder:
     def __init__(self, model, data, steps, signal_shapes, machines):
         n = len(steps)
         self.model, self.data, self.steps = model, data, np.asarray(steps)
         self.t = self.steps * model.opt.timestep
-        self.qpos = np.empty((n, model.nq))
-        self.qvel = np.empty((n, model.nv))
+        # qpos, qvel and ctrl are copied by one mj_getState call into one row (cheaper than three copies)
+        size = mujoco.mj_stateSize(model, STATE)
+        self.state = np.empty((n, size))
+        nq, nv = model.nq, model.nv
+        self.qpos, self.qvel, self.ctrl = self.state[:, :nq], self.state[:, nq:nq + nv], self.state[:, nq + nv:]
         self.act_force = np.empty((n, model.nu))
         self.xpos = np.empty((n, model.nbody, 3))
         self.xquat = np.empty((n, model.nbody, 4))
-        self.ctrl = np.empty((n, model.nu))
         self.signals = {name: np.empty((n, *shape)) for name, shape in signal_shapes.items()}
         self.derive = None   # optional: controller.derive(arrays) -> signals computed after the run
         self.machines = machines
@@ -40,12 +45,10 @@ class TraceRecorder:
 
     def sample(self, signals):
         i, d = self.count, self.data
-        self.qpos[i] = d.qpos
-        self.qvel[i] = d.qvel
+        mujoco.mj_getState(self.model, d, self.state[i], STATE)
         self.act_force[i] = d.actuator_force
         self.xpos[i] = d.xpos
         self.xquat[i] = d.xquat
-        self.ctrl[i] = d.ctrl
         for name, value in signals().items():
             self.signals[name][i] = value
         for m in self.machines:

@@ -15,6 +15,7 @@ SETTLE = 10.0                  # s: the bounce is judged after it has settled
 BAND = math.radians(1.0)       # a half-cycle starts when the plank leaves this band on the other side
 EXTENSIONS = (0.25, 0.5, 0.9)
 ORDER = ("flight", "compression", "extension")
+SLIP = 0.002                   # m: a planted sole may slide this much beyond its rolling
 
 
 def run(**settings):
@@ -127,6 +128,34 @@ def test_contact_signal_is_the_machine_on_the_ground(by_extension):
         stance = a[f"state_{machine}"] != ORDER.index("flight")
         agree = np.mean(stance == (a["sig_contact"][:, side] > 0.5))
         assert agree >= 0.97, f"{machine}: contact and state agree on {agree:.1%} of samples"
+
+
+def rotate(q, v):
+    """Vector `v` turned by the unit quaternions `q` (N, 4), MuJoCo's (w, x, y, z)."""
+    w, u = q[:, :1], q[:, 1:]
+    t = 2 * np.cross(u, v)
+    return v + w * t + np.cross(u, t)
+
+
+def stances(contact):
+    """(first, end) sample of each run of contact."""
+    edges = np.flatnonzero(np.diff(np.r_[0, contact.astype(int), 0]))
+    return list(zip(edges[::2], edges[1::2]))
+
+
+def test_a_planted_sole_stays_where_it_touched_down(by_extension):
+    """The tangential springs hold the touchdown point: the sole moves no more than its sphere rolls."""
+    a = by_extension[0.9]
+    m = seesaw.scenario(seesaw.Settings(seconds=1.0)).model
+    for side, prefix in enumerate(("L", "R")):
+        foot, sole = m.body(f"{prefix}_foot").id, m.geom(f"{prefix}_sole")
+        centre = a["xpos"][:, foot] + rotate(a["xquat"][:, foot], sole.pos)
+        toe = rotate(a["xquat"][:, foot], np.array([1.0, 0.0, 0.0]))
+        pitch = np.unwrap(np.arctan2(toe[:, 2], np.abs(toe[:, 0])))
+        for first, end in stances(a["sig_contact"][:, side] > 0.5)[1:-1]:
+            slip = np.ptp(centre[first:end, 0])
+            rolling = sole.size[0] * np.ptp(pitch[first:end])
+            assert slip <= rolling + SLIP, f"{prefix} at {a['t'][first]:.2f}s: {slip * 1000:.1f} mm"
 
 
 def test_riders_pushing_differently_bounce_steadily():

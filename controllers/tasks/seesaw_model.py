@@ -14,18 +14,18 @@ explicit spring as stiff, written in Python, would need a smaller step and a Pyt
 
 Foot and ground: a MuJoCo soft contact between a sphere at the ball of each foot and the ground plane
 stands for the paper's two orthogonal pairs of springs and dampers. The normal pair is the contact's
-implicit spring-damper (`GROUND_SOLREF`: 10 ms, critically damped), stretched by the foot's penetration;
-the tangential pair is the contact's friction, which holds the sole where it touched down: the friction
-coefficient is well above what a push needs and the friction rows are made stiff (`IMPRATIO`), so a
-planted sole moves only by the rolling of its 2 cm sphere. MuJoCo makes the contact at the physics step
-the foot touches and drops it at the step the foot leaves, so the springs connect at touchdown and
-disconnect at lift-off, exactly, with no Python between control ticks. The alternative, a weld to a mocap
-anchor switched on by `eq_active`, could switch only at the control rate, would hold the foot down until
-Python noticed the lift-off, and would still need a contact to find the touchdown.
+implicit spring-damper (`GROUND_SOLREF`: 10 ms, critically damped), stretched by the foot's penetration
+(`GROUND_SOLIMP`: the force grows with it). The tangential pair is the contact's friction, which holds
+the sole where it touched down: the coefficient is well above what a push needs and the friction rows
+are made stiff (`IMPRATIO`), so a planted sole moves only by the rolling of its 2 cm sphere. MuJoCo
+makes the contact at the physics step the foot touches and drops it at the step the foot leaves, so the
+springs connect at touchdown and disconnect at lift-off, exactly, with no Python between control ticks.
+The alternative, a weld to a mocap anchor switched on by `eq_active`, could switch only at the control
+rate, would hold the foot down until Python noticed the lift-off, and would still need a contact to find
+the touchdown.
 """
 from dataclasses import replace
 
-import os
 import mujoco
 import numpy as np
 
@@ -47,13 +47,16 @@ AXLE = (0.03, 0.2)             # drawn axle: radius, half length
 HIP_ABOVE_SEAT = 0.045    # of height: the hip joint over the seat (Winter: hip 0.530 H, buttocks 0.485 H)
 LIMBS = 2                 # each planar limb is the pair
 GROUND_SOLREF = (0.01, 1.0)    # contact spring-damper: 10 ms time constant, critically damped
-GROUND_SOLIMP = tuple(float(x) for x in os.environ.get("SOLIMP", "0.9,0.95,0.001,0.5,2").split(","))
+#: contact impedance from 0.7 at first touch to 0.95 at 2 mm: the normal force grows with the penetration,
+#: like the paper's spring, instead of arriving nearly in full at zero penetration (MuJoCo's default), which
+#: let a sole that still pushed at the end of a push-off flicker in and out of contact from step to step
+GROUND_SOLIMP = (0.7, 0.95, 0.002, 0.5, 2.0)
 FRICTION = 1.5            # shoe on a rubber mat is about 1; more, so the foot sticks while it pushes
 #: friction rows this many times harder than the normal one (with elliptic cones, MuJoCo's setting against
 #: creep): with the default 1 a planted sole creeps about 1 cm a stance, with 10 it moves only by rolling
 IMPRATIO = 10.0
 FOOT_CONTACT = 0.02       # m, radius of the contact sphere at the ball of the foot
-BALL_OF_FOOT = float(os.environ.get("BALL", "0.72"))       # the metatarsal heads, as a fraction of the foot from the heel
+BALL_OF_FOOT = 0.72       # the metatarsal heads, as a fraction of the foot from the heel
 GROUND_BITS, FOOT_BITS = 1, 2  # collision bits: feet touch the ground, never each other
 SIDES = {"L": -1.0, "R": 1.0}  # rider prefix -> the side of the pivot (x sign) the rider sits on
 LEG_APART = PLANK_HALF[1] + 0.04   # m, each drawn leg's distance from the midline: clear of the plank's edge
@@ -69,7 +72,7 @@ SERVOS = {
     "elbow": ("elbow", 2 * np.pi * 2.0, 1.0),
     "hip": ("hip", 2 * np.pi * 3.0, 1.0),
     "knee": ("knee", 2 * np.pi * 5.0, 1.0),
-    "ankle": ("ankle", 2 * np.pi * float(os.environ.get("AHZ", "14")), 1.0),
+    "ankle": ("ankle", 2 * np.pi * 14.0, 1.0),
 }
 #: joint: the segments it moves, distal to it (its servo is tuned to their inertia)
 DISTAL = {"waist": ["torso", "head"], "shoulder": ["upper_arm", "forearm", "hand"], "elbow": ["forearm", "hand"],
@@ -183,7 +186,7 @@ def _legs(rig, pelvis, p, s):
     thigh = segment_body(rig, pelvis, p + "thigh", s["thigh"], (0.0, 0, 0.0), (0, 0, -1))
     shank = segment_body(rig, thigh, p + "shank", s["shank"], (0, 0, -s["thigh"].length), (0, 0, -1))
     # the foot's frame, and the ankle's axis, at the heel: a fifth of the foot behind the shank's end
-    foot = segment_body(rig, shank, p + "foot", s["foot"], (-float(os.environ.get("FBACK", "0.2")) * s["foot"].length, 0, -s["shank"].length),
+    foot = segment_body(rig, shank, p + "foot", s["foot"], (-0.2 * s["foot"].length, 0, -s["shank"].length),
                         (1, 0, 0), "ellipsoid")
     hinge(thigh, p + "hip", Y_FWD, rom("hip"))
     hinge(shank, p + "knee", Y_BACK, rom("knee"))

@@ -15,9 +15,10 @@ from ..errors import InputError
 from ..sim import Scenario
 from .common import check_range, check_seconds
 from . import unicycle_model
-from .unicycle_control import UnicycleController, leg_ik
+from .unicycle_control import UnicycleController
+from .unicycle_model import leg_ik
 
-CONTROL_DT = 0.01        # 100 Hz: the balance's time constant is about 0.3 s (physics_facts section 6)
+CONTROL_DT = 0.02        # 50 Hz: the balance's time constant is about 0.3 s (physics_facts section 6)
 DEFAULT_SECONDS = 15.0   # figure 12's clip
 DEFAULT_TARGET_X = 5.0
 RIDER_TOP_SPEED = 3.0    # m/s: a target beyond this is more than a rider on a 24 inch wheel can do
@@ -74,8 +75,10 @@ class Settings:
 
 OPTIONS = [
     # (flag, field, type, help)
-    ("--target-x", "target_x", float, f"position control: ride to x metres from the start (default {DEFAULT_TARGET_X:g})"),
-    ("--target-speed", "target_speed", float, f"velocity control: hold this speed in m/s, |v| <= {RIDER_TOP_SPEED:g}"),
+    ("--target-x", "target_x", float,
+     f"position control: ride to x metres from the start (the default, to {DEFAULT_TARGET_X:g})"),
+    ("--target-speed", "target_speed", float,
+     f"velocity control: hold this speed in m/s, |v| <= {RIDER_TOP_SPEED:g}"),
     ("--schedule", "schedule", str, SCHEDULE_HELP),
     ("--max-speed", "max_speed", float, "the fastest position control may ride, m/s (default 1)"),
     ("--drive", "drive", str, "legs (pedals pushed by the legs, the default) or hub (a hub motor, legs placed)"),
@@ -132,7 +135,6 @@ def scenario(settings):
     data = mujoco.MjData(model)
     balance(model, data, geo)
     ctrl = UnicycleController(model, data, geo, s.plan(s.seconds), s.max_speed, CONTROL_DT, s.drive)
-    ctrl.start()
     params = {"seconds": s.seconds, "target_x": s.target_x, "target_speed": s.target_speed,
               "schedule": s.schedule, "max_speed": s.max_speed, "drive": s.drive, "height": s.height,
               "mass": s.mass}
@@ -162,7 +164,7 @@ def pose(model, data, geo, stem):
     mujoco.mj_kinematics(model, data)
     for side in unicycle_model.SIDES:
         hip, pedal = data.body(f"thigh_{side}").xpos, data.body(f"pedal_{side}").xpos
-        hip_q, knee_q = leg_ik(pedal[0] - hip[0], pedal[2] - hip[2], geo.thigh, geo.shank, stem)
+        hip_q, knee_q = leg_ik(pedal[0] - hip[0], pedal[2] - hip[2], geo, stem)
         data.joint(f"hip_{side}").qpos[0] = hip_q
         data.joint(f"knee_{side}").qpos[0] = knee_q
     mujoco.mj_forward(model, data)

@@ -3,24 +3,27 @@
 The wheel torque is tau = k_phi phi + k_phidot phidot + k_xdot (xdot_d - xdot), tau positive driving the
 wheel forward. phi is the lean of the whole system's centre of mass about the hub, not the stem's angle:
 the bent legs move the balance point to a stem angle of about -0.04 rad, which the gains read as a lean
-and turn into a standing offset of tens of cm (measured_notes.md). The gains came from an LQR on a lumped
-wheel-and-pendulum model (the notes); k_xdot is negative in this form: to speed up, the wheel is first
-held back so the rider leans forward.
+and turn into a standing offset of tens of cm (measured_notes.md). k_xdot is negative in this form: to
+speed up, the wheel is first held back so the rider leans forward.
 
 There is no hub motor: the legs make tau. Each leg takes the share 1/2 + 1/2 sin(theta) sign(tau) (theta:
-its pedal's crank angle from the top, forward positive; the other leg's theta is half a turn on, so its
-share is 1 - weight). The force a foot should put on its pedal is a preload P along the lower leg plus a
-part lambda along the crank's tangent t, lambda chosen so the pair gives exactly the leg's share:
-c x (P e + lambda t) = w tau. The hip and knee torques that put force F on the pedal through a massless
-leg are the Jacobian transpose: for a hinge j with axis a_j at p_j and the foot at p_f, the foot moves
-by a_j x (p_f - p_j) per radian, so tau_j = a_j . ((p_f - p_j) x F). In the lower leg's frame (f_x across,
-forward; f_z along, toward the knee), with ul, ll the upper and lower leg and alpha the knee's flexion,
-that is tau_knee = -ll f_x (a force along the shank passes through the knee) and
-tau_hip = ll f_x + ul (f_x cos(alpha) + f_z sin(alpha)), for this model's hip about -y and knee about +y;
-the paper prints the same up to the hip's sign, garbled.
+its pedal's crank angle from the top, forward positive; the other pedal is half a turn on, so its share is
+1 - weight) of what the preloads leave: a preload P presses along each lower leg, their own torque on the
+wheel is taken off tau, and each share is pushed along the crank's tangent. A foot can only press, and
+only push sideways so far (the cradle, unicycle_model), so a planned force is slid along its crank, which
+changes no torque, until it presses at least PRESS_MIN with |across| <= GRIP along; what a leg cannot
+push at all (the top leg at dead centre, its shank steep) goes to the other leg.
 
-The state machine only switches between position control (xdot_d = k_x (x_d - x), limited to the
-maximum speed) and velocity control (xdot_d the target), following the user's schedule.
+The hip and knee torques that put force F on the pedal through a massless leg are the Jacobian transpose:
+for a hinge j with axis a_j at p_j and the foot at p_f, the foot moves by a_j x (p_f - p_j) per radian, so
+tau_j = a_j . ((p_f - p_j) x F). In the lower leg's frame (f_x across, forward; f_z along, toward the
+knee), with ul, ll the upper and lower leg and alpha the knee's flexion, that is tau_knee = -ll f_x (a
+force along the shank passes through the knee) and tau_hip = ll f_x + ul (f_x cos(alpha) + f_z sin(alpha))
+for this model's hip about -y and knee about +y; the paper prints the same up to the hip's sign, garbled.
+The legs here have mass, so each also holds its own weight, and the pedal feels F.
+
+The state machine only switches between position control (xdot_d = k_x (x_d - x), limited to the maximum
+speed) and velocity control (xdot_d the target), following the user's schedule.
 """
 import math
 
@@ -28,19 +31,22 @@ import mujoco
 import numpy as np
 
 from ..fsm import Machine, State, Transition
-from .unicycle_model import PHASE, SIDES
+from .unicycle_model import PHASE, SIDES, leg_ik
 
+# Gains: the poles of the lumped wheel-and-pendulum model of the default rider (77 kg above the wheel,
+# its centre of mass 0.77 m over the hub, 10.6 kg m^2 about it) placed at -12, -3.5 and -2.4 +- 0.6i.
+# The notes' LQR gains (548, 144, -84, 0.8) are that model's poles at -12, -3.0 and -1.36 +- 1.18i: they
+# ride, but overshoot every target by 4 cm, which leaves "x=3:8" 1 cm of its 5 cm three seconds later.
 K_PHI = 782.0      # N m / rad
 K_PHIDOT = 229.0   # N m s / rad
 K_XDOT = -168.0    # N s
 K_X = 0.87         # 1/s: desired speed per metre of position error
+ACCEL = 1.0        # m/s^2: xdot_d moves to a new command at most this fast (a step would ask k_xdot times
+                   # it of the wheel at once, more than a foot at dead centre can push)
+PRELOAD = 150.0    # N along each lower leg; the notes' lowest pressing force with it was 117 N
+PRESS_MIN = 75.0   # N: the least pressing a planned pedal force may have
+GRIP = 1.3         # the most across force per pressing force planned (the cradle holds up to 1.7)
 G = 9.81
-PRELOAD = 150.0
-GRIP = 1.3         # across / pressing the force plan keeps to (the pedal's cradle gives up at 1.7)
-PRESS_MIN = 75.0   # N: the least pressing the plan allows
-GRIP = 1.3         # across / pressing the force plan keeps to (the pedal's cradle gives up at 1.7)
-PRESS_MIN = 75.0   # N: the least pressing the plan allows
-ACCEL = 1.0        # m/s^2: the desired speed moves toward each command at most this fast    # N along each lower leg; the notes' lowest pressing force with it was 117 N
 MODES = ("position", "velocity")
 COMMAND_MODE = {"x": "position", "v": "velocity"}
 
@@ -59,20 +65,22 @@ class UnicycleController:
     signal_shapes = {"sig_x": (), "sig_xdot": (), "sig_x_desired": (), "sig_xdot_desired": (),
                      "sig_stem_angle": (), "sig_pedal_force": (2, 2), "sig_mode": ()}
 
-    def __init__(self, model, data, geo, plan, max_speed, control_dt, drive="legs", posture=0.0):
+    def __init__(self, model, data, geo, plan, max_speed, control_dt, drive="legs"):
         self.model, self.data, self.geo, self.dt = model, data, geo, control_dt
-        self.plan, self.max_speed, self.drive, self.posture = plan, max_speed, drive, posture
-        self.q = {n: model.jnt_qposadr[model.joint(n).id] for n in ("hub_x", "hub_z", "stem", "wheel_axle")}
-        self.v = {n: model.jnt_dofadr[model.joint(n).id] for n in ("hub_x", "hub_z", "stem", "wheel_axle")}
+        self.plan, self.max_speed, self.drive = plan, max_speed, drive
+        joints = ("hub_x", "hub_z", "stem", "wheel_axle", "seat_pivot")
+        self.q = {n: model.jnt_qposadr[model.joint(n).id] for n in joints}
+        self.v = {n: model.jnt_dofadr[model.joint(n).id] for n in joints}
         self.frame = model.body("frame").id
-        self.legs = {s: self._leg_ids(s) for s in SIDES}
-        self.pivot = model.actuator("seat_pivot").id
+        self.legs = [self._leg_ids(s) for s in SIDES]
         self.hub = model.actuator("hub_motor").id if drive == "hub" else None
-        self.cradle = {model.geom(f"cradle_{s}{k}").id: i for i, s in enumerate(SIDES) for k in (0, 1)} \
-            if drive == "legs" else {}
+        # each sole's force sensor reads (x across, y, z along): keep x and z, left then right
+        self.sensors = np.array([model.sensor_adr[model.sensor(f"pedal_force_{s}").id] + k for s in SIDES
+                                 for k in (0, 2)]) if drive == "legs" else None
         self.forces = np.zeros((2, 2))
         self.obs = {"command": plan[0][0]}
-        self.x_desired, self.xdot_desired, self.tau = math.nan, 0.0, 0.0
+        letter, value = plan[0][:2]   # the trace's first sample comes before the first control step
+        self.x_desired, self.xdot_desired, self.tau = (value if letter == "x" else math.nan), 0.0, 0.0
         self.events = []
         self.machine = Machine("mode", [State(m, m) for m in MODES], [
             Transition("position", "velocity", lambda o: o["command"] == "v", "user: velocity control"),
@@ -85,146 +93,100 @@ class UnicycleController:
         return {"thigh": m.body(f"thigh_{side}").id, "shank": m.body(f"shank_{side}").id,
                 "sole": m.site(f"sole_{side}").id, "pedal": m.body(f"pedal_{side}").id,
                 "hip": m.actuator(f"hip_{side}").id, "knee": m.actuator(f"knee_{side}").id,
-                "pelvis_q": m.jnt_qposadr[m.joint("seat_pivot").id], "phase": PHASE[side],
-                "masses": (m.body(f"thigh_{side}").mass[0], m.body(f"shank_{side}").mass[0])}
-
-    def start(self):
-        """Set the posture, and the first command's controls, at t = 0."""
-        self.data.ctrl[self.pivot] = self.posture
-        self.control(0.0)
+                "phase": PHASE[side],
+                "masses": (float(m.body(f"thigh_{side}").mass[0]), float(m.body(f"shank_{side}").mass[0]))}
 
     # ---------------------------------------------------------------- the paper's law
 
     def control(self, t):
+        d = self.data
         letter, value = command_at(self.plan, t)
         self.obs["command"] = letter
         before = self.machine.current
         if self.machine.step(self.obs, t) is not None:
             self.events.append({"t": round(t, 6), "kind": "state", "machine": "mode", "from": before,
                                 "to": self.machine.current})
-        self.xdot_desired = self._desired_speed(value)
-        self.tau = self._wheel_torque()
+        q, v = d.qpos.tolist(), d.qvel.tolist()     # plain floats: Python's arithmetic on them is fast
+        self.xdot_desired = self._desired_speed(value, q[self.q["hub_x"]])
+        phi, phidot = self.lean(v)
+        self.tau = K_PHI * phi + K_PHIDOT * phidot + K_XDOT * (self.xdot_desired - v[self.v["hub_x"]])
         if self.drive == "hub":
-            self.data.ctrl[self.hub] = self.tau
+            d.ctrl[self.hub] = self.tau
             self._place_legs()
         else:
-            self._drive_pedals(self.tau)
+            self._drive_pedals(self.tau, q[self.q["stem"]] + q[self.q["wheel_axle"]])
 
-    def _desired_speed(self, value):
-        """The speed the command asks for, reached at ACCEL: a step in xdot_d would ask k_xdot times
-        the step of the wheel at once, more than a foot can push sideways at a dead centre."""
+    def _desired_speed(self, value, x):
         if self.machine.current == "velocity":
             self.x_desired, wanted = math.nan, value
         else:
             self.x_desired = value
-            error = value - self.data.qpos[self.q["hub_x"]]
-            wanted = max(-self.max_speed, min(self.max_speed, K_X * error))
+            wanted = max(-self.max_speed, min(self.max_speed, K_X * (value - x)))
         step = ACCEL * self.dt
         return self.xdot_desired + max(-step, min(step, wanted - self.xdot_desired))
 
-    def _wheel_torque(self):
-        phi, phidot = self.lean()
-        xdot = self.data.qvel[self.v["hub_x"]]
-        return K_PHI * phi + K_PHIDOT * phidot + K_XDOT * (self.xdot_desired - xdot)
-
-    def lean(self):
+    def lean(self, v):
         """(phi, phidot): the whole system's centre of mass about the hub, from vertical, forward positive."""
         m, d = self.model, self.data
         mujoco.mj_subtreeVel(m, d)
-        com, hub = d.subtree_com[self.frame], d.xpos[self.frame]
-        dx, dz = com[0] - hub[0], com[2] - hub[2]
-        vel = d.subtree_linvel[self.frame]
-        vx, vz = vel[0] - d.qvel[self.v["hub_x"]], vel[2] - d.qvel[self.v["hub_z"]]
+        (cx, _, cz), (hx, _, hz) = d.subtree_com[self.frame].tolist(), d.xpos[self.frame].tolist()
+        vx, _, vz = d.subtree_linvel[self.frame].tolist()
+        dx, dz = cx - hx, cz - hz
+        vx, vz = vx - v[self.v["hub_x"]], vz - v[self.v["hub_z"]]
         return math.atan2(dx, dz), (dz * vx - dx * vz) / (dx * dx + dz * dz)
 
-    def crank_angle(self, leg):
-        """The leg's pedal angle from the top, forward positive (the wheel's absolute angle plus its phase)."""
-        q = self.data.qpos
-        return q[self.q["stem"]] + q[self.q["wheel_axle"]] + leg["phase"]
-
-    def _drive_pedals(self, tau):
-        """Each leg's share of tau, as a pedal force; what a leg cannot push goes to the other leg."""
-        c = self.geo.crank
-        legs = [self._lever(leg) for leg in self.legs.values()]
-        # the preloads' own torque on the wheel; the shares make the rest, so the wheel gets tau
-        rest = tau - sum(PRELOAD * arm_a for _, _, arm_a, _, _ in legs)
+    def _drive_pedals(self, tau, wheel):
+        c, d = self.geo.crank, self.data
+        frames = [self._frames(leg) for leg in self.legs]
+        levers = [self._lever(wheel + leg["phase"], f[3]) for leg, f in zip(self.legs, frames)]
+        rest = tau - sum(PRELOAD * arm_a for _, arm_a, _, _ in levers)     # what the preloads leave
         sign = 1.0 if rest >= 0 else -1.0
         plans = []
-        for leg, theta, arm_a, arm_b, _ in legs:
-            lam = (0.5 + 0.5 * math.sin(theta) * sign) * rest / c      # newtons along the crank's tangent
+        for theta, arm_a, arm_b, _ in levers:
+            lam = (0.5 + 0.5 * math.sin(theta) * sign) * rest / c          # N along the crank's tangent
             plans.append(pedal_force(PRELOAD + lam * arm_a / c, lam * arm_b / c, arm_a, arm_b))
-        for i, j in ((0, 1), (1, 0)):                                   # a leg's shortfall to the other
+        for i, j in ((0, 1), (1, 0)):                                       # a shortfall to the other leg
             if plans[i][2] and not plans[j][2]:
-                a, b, _, short = plans[j]
-                lam = short / c
-                a, b = a + lam * legs[i][2] / c, b + lam * legs[i][3] / c
-                plans[i] = pedal_force(plans[i][0] + lam * legs[i][2] / c, plans[i][1] + lam * legs[i][3] / c,
-                                       legs[i][2], legs[i][3])
-        for (leg, _, _, _, ((ex, ez), (nx, nz))), (along, across, _, _) in zip(legs, plans):
-            hip_torque, knee_torque = self._leg_torques(leg, along * ex + across * nx, along * ez + across * nz)
-            self.data.ctrl[leg["hip"]] = hip_torque
-            self.data.ctrl[leg["knee"]] = knee_torque
+                lam, (_, arm_a, arm_b, _) = plans[j][3] / c, levers[i]
+                plans[i] = pedal_force(plans[i][0] + lam * arm_a / c, plans[i][1] + lam * arm_b / c, arm_a, arm_b)
+        ctrl = d.ctrl
+        for leg, f, (_, _, _, (ex, ez)), (along, across, _, _) in zip(self.legs, frames, levers, plans):
+            # across is along n = (-e_z, e_x)
+            ctrl[leg["hip"]], ctrl[leg["knee"]] = leg_torques(leg["masses"], along * ex - across * ez,
+                                                              along * ez + across * ex, f)
 
-    def _lever(self, leg):
-        """(leg, theta, A, B, axes): the wheel torque per newton pressing along the lower leg (A) and
-        across it (B), A = (c x e)_y and B = (c x n)_y, with e the leg's axis from knee to foot and
-        n = (-e_z, e_x) across it."""
-        theta = self.crank_angle(leg)
-        cx, cz = self.geo.crank * math.sin(theta), self.geo.crank * math.cos(theta)
-        ex, ez = self._leg_axis(leg)
-        nx, nz = -ez, ex
-        return leg, theta, cz * ex - cx * ez, cz * nx - cx * nz, ((ex, ez), (nx, nz))
-
-    def _leg_axis(self, leg):
-        r = self.data.xmat[leg["shank"]]      # the shank's -z is its axis from knee to foot
-        return -r[2], -r[8]
-
-    def _leg_torques(self, leg, fx, fz):
-        """Jacobian transpose of the massless leg (hip about -y, knee about +y: build.Y_FWD, Y_BACK), plus
-        the torques that hold the leg's own weight, so the pedal feels F as if the leg were massless."""
+    def _frames(self, leg):
+        """(hip, knee, foot, shank's rotation, thigh's and shank's centres of mass) as plain lists."""
         d = self.data
-        foot, knee, hip = d.site_xpos[leg["sole"]], d.xpos[leg["shank"]], d.xpos[leg["thigh"]]
-        moment_hip = (foot[2] - hip[2]) * fx - (foot[0] - hip[0]) * fz       # ((p_f - p_j) x F)_y
-        moment_knee = (foot[2] - knee[2]) * fx - (foot[0] - knee[0]) * fz
-        thigh_com, shank_com = d.xipos[leg["thigh"]], d.xipos[leg["shank"]]
-        m_thigh, m_shank = leg["masses"]
-        # gravity (0, 0, -g m) at a centre of mass r from the joint has the moment (r x F)_y = g m r_x
-        weight_hip = G * (m_thigh * (thigh_com[0] - hip[0]) + m_shank * (shank_com[0] - hip[0]))
-        weight_knee = G * m_shank * (shank_com[0] - knee[0])
-        return -moment_hip + weight_hip, moment_knee - weight_knee
+        return (d.xpos[leg["thigh"]].tolist(), d.xpos[leg["shank"]].tolist(), d.site_xpos[leg["sole"]].tolist(),
+                d.xmat[leg["shank"]].tolist(), d.xipos[leg["thigh"]].tolist(), d.xipos[leg["shank"]].tolist())
 
-    # ---------------------------------------------------------------- --drive hub
+    def _lever(self, theta, r):
+        """(theta, A, B, e): the wheel torque per newton a foot presses along its lower leg (A) and pushes
+        across it (B), A = (c x e)_y and B = (c x n)_y, with e the leg's axis from knee to foot, n = (-e_z, e_x)
+        across it, and theta the pedal's angle (the wheel's absolute angle plus its phase)."""
+        cx, cz = self.geo.crank * math.sin(theta), self.geo.crank * math.cos(theta)
+        ex, ez = -r[2], -r[8]                                                # the shank's -z: knee to foot
+        return theta, cz * ex - cx * ez, -cz * ez - cx * ex, (ex, ez)
 
     def _place_legs(self):
-        """Servo set points that put each foot on its pedal (two-link inverse kinematics, knee forward)."""
+        """--drive hub: servo set points that put each foot on its pedal (inverse kinematics)."""
         d, g = self.data, self.geo
-        pitch = d.qpos[self.q["stem"]] + d.qpos[self.legs["l"]["pelvis_q"]]
-        for leg in self.legs.values():
+        pitch = d.qpos[self.q["stem"]] + d.qpos[self.q["seat_pivot"]]
+        for leg in self.legs:
             hip, pedal = d.xpos[leg["thigh"]], d.xpos[leg["pedal"]]
-            hip_q, knee_q = leg_ik(pedal[0] - hip[0], pedal[2] - hip[2], g.thigh, g.shank, pitch)
-            d.ctrl[leg["hip"]] = hip_q
-            d.ctrl[leg["knee"]] = knee_q
+            d.ctrl[leg["hip"]], d.ctrl[leg["knee"]] = leg_ik(pedal[0] - hip[0], pedal[2] - hip[2], g, pitch)
 
     # ---------------------------------------------------------------- the trace
 
     def pedal_forces(self):
-        """(2, 2): each cradle's contact forces on its foot, in the lower leg's frame (across, along)."""
-        d, out = self.data, self.forces
-        out[:] = 0.0
-        if not self.cradle or d.ncon == 0:
-            return out
-        con = d.contact
-        for geoms, frame, adr in zip(con.geom, con.frame, con.efc_address):
-            foot = 1 if geoms[1] in self.cradle else (0 if geoms[0] in self.cradle else -1)
-            if foot < 0 or adr < 0:
-                continue
-            leg = self.cradle[geoms[foot]]
-            # the normal points from geom 0 to geom 1; a positive normal force pushes geom 1 along it
-            f = d.efc_force[adr] * (1.0 if foot == 1 else -1.0) * frame[:3]
-            r = d.xmat[self.legs[SIDES[leg]]["shank"]]
-            out[leg, 0] += f[0] * r[0] + f[1] * r[3] + f[2] * r[6]
-            out[leg, 1] += f[0] * r[2] + f[1] * r[5] + f[2] * r[8]
-        return out
+        """(2, 2): each pedal's contact springs' force on its foot, in the lower leg's frame (across, along).
+
+        The model's force sensor at each sole reads it inside the physics step; a sensor reports the
+        force the child (the massless foot) puts on its parent, so the pedal's push is its negative."""
+        if self.sensors is not None:
+            np.negative(self.data.sensordata[self.sensors], out=self.forces.reshape(4))
+        return self.forces
 
     def signals(self):
         d, q = self.data, self.q
@@ -233,55 +195,30 @@ class UnicycleController:
                 "sig_pedal_force": self.pedal_forces(), "sig_mode": float(self.machine.index)}
 
 
-def leg_ik(dx, dz, thigh, shank, pitch):
-    """(hip, knee) joint angles putting the foot at (dx, dz) from the hip, the knee forward.
-
-    Segment angles are from straight down, forward positive: the thigh's a1 = hip - pitch (the pelvis
-    pitched forward by `pitch` about +y turns its down axis back), the shank's a2 = a1 - knee.
-    """
-    reach = min(math.hypot(dx, dz), 0.999 * (thigh + shank))
-    toward = math.atan2(dx, -dz)
-    cos_knee = (thigh ** 2 + shank ** 2 - reach ** 2) / (2 * thigh * shank)   # interior angle
-    cos_hip = (thigh ** 2 + reach ** 2 - shank ** 2) / (2 * thigh * reach)
-    knee = math.pi - math.acos(max(-1.0, min(1.0, cos_knee)))
-    a1 = toward + math.acos(max(-1.0, min(1.0, cos_hip)))
-    return a1 + pitch, knee
-
-
-def _within_grip(along, across, u_along, u_across):
-    """How much force mu to add along the crank (which leaves the wheel's torque alone) so the foot's
-    force stays inside |across| <= GRIP along; 0 when it already is, or when no mu can do it.
-
-    `along`, `across`: the force in the lower leg's frame (across = the leg's x, here (-e_z, e_x));
-    `u_along`, `u_across`: the crank's direction in that frame.
-    """
-    lo, hi = -math.inf, math.inf
-    for side in (1.0, -1.0):          # side * (across + mu u_across) - GRIP (along + mu u_along) <= 0
-        b = side * across - GRIP * along
-        a = side * u_across - GRIP * u_along
-        if abs(a) < 1e-12:
-            if b > 0:
-                return 0.0
-        elif a > 0:
-            hi = min(hi, -b / a)
-        else:
-            lo = max(lo, -b / a)
-    return max(lo, min(hi, 0.0)) if lo <= hi else 0.0
+def leg_torques(masses, fx, fz, frames):
+    """Hip and knee torques putting (fx, fz) on the pedal: J^T F of the massless leg (hip about -y, knee
+    about +y: build.Y_FWD, Y_BACK), plus what holds the leg's own weight (`frames` from _frames)."""
+    (hx, _, hz), (kx, _, kz), (px, _, pz), _, thigh_com, shank_com = frames
+    moment_hip = (pz - hz) * fx - (px - hx) * fz       # ((p_f - p_j) x F)_y
+    moment_knee = (pz - kz) * fx - (px - kx) * fz
+    m_thigh, m_shank = masses
+    # gravity (0, 0, -g m) at a centre of mass r from the joint has the moment (r x F)_y = g m r_x
+    weight_hip = G * (m_thigh * (thigh_com[0] - hx) + m_shank * (shank_com[0] - hx))
+    weight_knee = G * m_shank * (shank_com[0] - kx)
+    return -moment_hip + weight_hip, moment_knee - weight_knee
 
 
 def pedal_force(along, across, arm_a, arm_b):
-    """(along, across, ok, shortfall): the foot's force on its pedal in the lower leg's frame, moved along
-    the crank (which leaves its torque alone) until it presses at least PRESS_MIN and keeps
-    |across| <= GRIP along, inside the cradle's grip. `arm_a`, `arm_b`: wheel torque per newton along and
-    across. When no force on that line can, it takes the region's nearest corner, and `shortfall` is the
-    torque it leaves for the other leg.
-    """
+    """(along, across, made, shortfall): a foot's planned force in its lower leg's frame, slid along the
+    crank (direction (-B, A) there, no torque) to the nearest point that presses at least PRESS_MIN with
+    |across| <= GRIP along. When that line misses the region it takes the region's corner nearest in
+    torque, `made` is False, and `shortfall` is the torque left for the other leg."""
     torque = along * arm_a + across * arm_b
-    da, db = -arm_b, arm_a                    # the crank's direction in the leg's frame (times its length)
+    da, db = -arm_b, arm_a
     lo, hi = -math.inf, math.inf
     for const, slope in ((PRESS_MIN - along, -da), (across - GRIP * along, db - GRIP * da),
-                         (-across - GRIP * along, -db - GRIP * da)):
-        if abs(slope) < 1e-12:                # const + slope mu <= 0
+                         (-across - GRIP * along, -db - GRIP * da)):   # each: const + slope mu <= 0
+        if abs(slope) < 1e-12:
             if const > 0:
                 lo, hi = math.inf, -math.inf
         elif slope > 0:

@@ -3,8 +3,9 @@
 Bodies (x forward, z up, every hinge about y): the `frame` (fork, seat post and seat) rides on the hub with
 slides `hub_x`, `hub_z` and the hinge `stem` (its pitch, positive forward); the `wheel` turns on the
 unactuated `wheel_axle`; the rider's `pelvis` (with torso, head and arms welded to it: the paper's "body")
-sits on the seat on `seat_pivot`; each leg is a thigh and a lower leg (shank and foot as one segment) on
-`hip_<s>` and `knee_<s>`. `cranks` and the two pedals are welded to the wheel and carry no mass.
+sits on the seat on `seat_pivot` (held by a servo); each leg is a thigh and a lower leg (shank and foot
+as one segment) on `hip_<s>` and `knee_<s>`, torque sources capped at the rider's strength. `cranks`, the
+two pedals and the feet are welded bodies without mass.
 
 The paper's spring/damper pairs are MuJoCo constraints, whose soft reference (solref: time constant and
 damping ratio) is an implicit spring and damper integrated inside the physics step. Explicit springs
@@ -14,11 +15,13 @@ measured_notes.md); these run at 1 ms with Python at the control rate only.
   hub's x against x0 + r theta with theta the wheel's absolute angle (stem plus axle), so the wheel cannot
   slip. The z spring is a frictionless (condim 1) contact of a sphere of the wheel's radius with the floor:
   it acts at the point under the hub and pushes only, like the ground.
-- Pedals: each lower leg ends in a cradle, two frictionless faces at +-45 degrees to the leg's axis, that
-  the pedal (a sphere) sits in. Each face is a push-only contact spring; with both touching they add up to
-  a spring along the leg (pushing only: the foot can press but not pull) and one across it of the same
-  stiffness; across force beyond the pressing force lifts one face, like a grip with friction 1 (the notes
-  found 0.5 or more acts as unlimited grip). The trace reads their forces from `efc_force`.
+- Pedals: each lower leg ends in a massless foot carrying a cradle, two frictionless faces whose normals
+  stand 60 degrees off the leg's axis, that the pedal (a sphere) sits in. Each face is a push-only
+  contact spring; together they make a spring along the leg (pushing only: the foot presses but never
+  pulls) and a stiffer one across it, which holds while the across force stays under tan(60) = 1.7 times
+  the pressing force (beyond that one face lifts, like a grip with friction 1.7; the notes found 0.5 or
+  more acts as unlimited grip). A force sensor at each sole reads what the two springs put on the foot,
+  in the lower leg's frame, inside the physics step: that is the trace's sig_pedal_force.
 """
 import math
 from dataclasses import dataclass
@@ -75,6 +78,20 @@ def geometry(human):
     return Geometry(WHEEL_RADIUS, CRANK, LEG_EXTENSION * (thigh + shank) - CRANK, thigh, shank)
 
 
+def leg_ik(dx, dz, geo, pitch):
+    """(hip, knee) joint angles that put the foot at (dx, dz) from the hip, the knee forward.
+
+    Segment angles are from straight down, forward positive: the thigh's a1 = hip - pitch (the pelvis
+    pitched forward by `pitch` about +y turns its down axis back), the shank's a2 = a1 - knee.
+    """
+    thigh, shank = geo.thigh, geo.shank
+    reach = min(math.hypot(dx, dz), 0.999 * (thigh + shank))
+    cos_knee = (thigh ** 2 + shank ** 2 - reach ** 2) / (2 * thigh * shank)   # the interior angle
+    cos_hip = (thigh ** 2 + reach ** 2 - shank ** 2) / (2 * thigh * reach)
+    a1 = math.atan2(dx, -dz) + math.acos(max(-1.0, min(1.0, cos_hip)))
+    return a1 + pitch, math.pi - math.acos(max(-1.0, min(1.0, cos_knee)))
+
+
 def build(human, drive="legs"):
     """(spec, rig, geometry) for `human` on the unicycle; `drive` "legs" (pedals) or "hub" (a hub motor)."""
     spec = new_spec("unicycle")
@@ -112,11 +129,13 @@ def _wheel(spec, rig, frame, geo):
     wheel = frame.add_body(name="wheel")
     wheel.add_joint(name="wheel_axle", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 1, 0])
     r = geo.radius
-    set_inertia(wheel, WHEEL_MASS, (0, 0, 0), (0.5 * WHEEL_MASS * r ** 2, 0.9 * WHEEL_MASS * r ** 2, 0.5 * WHEEL_MASS * r ** 2))
+    rim = WHEEL_MASS * r ** 2       # most of a wheel's mass is at its rim
+    set_inertia(wheel, WHEEL_MASS, (0, 0, 0), (0.5 * rim, 0.9 * rim, 0.5 * rim))
     add_geom(rig, wheel, Shape("cylinder", (r, 0.025), (0, 0, 0), (0, 1, 0), "cloth"))
     for k in range(4):  # spokes, so the wheel's turning shows
         a = k * math.pi / 4
-        add_geom(rig, wheel, Shape("cylinder", (0.006, r - 0.02), (0, 0, 0), (math.sin(a), 0, math.cos(a)), "metal"))
+        spoke = (math.sin(a), 0, math.cos(a))
+        add_geom(rig, wheel, Shape("cylinder", (0.006, r - 0.02), (0, 0, 0), spoke, "metal"))
     wheel.add_geom(name="tyre", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[r, 0, 0], contype=0, conaffinity=0)
     _pair(spec, "floor", "tyre", "ground")
     cranks = wheel.add_body(name="cranks")
@@ -160,34 +179,43 @@ def _leg(spec, rig, pelvis, human, geo, side, drive):
     lower = shank_segment(human)
     thigh = segment_body(rig, pelvis, f"thigh_{side}", human["thigh"], (0, y, 0), (0, 0, -1))
     shank = segment_body(rig, thigh, f"shank_{side}", lower, (0, 0, -geo.thigh), (0, 0, -1))
-    foot = human["foot"]
-    add_geom(rig, shank, Shape("ellipsoid", (0.5 * foot.length, foot.radius, foot.radius),
-                               (0.25 * foot.length, 0, -geo.shank + PEDAL_RADIUS + foot.radius), (1, 0, 0)))
     hinge(thigh, f"hip_{side}", Y_FWD, limits.rom("hip"))
     hinge(shank, f"knee_{side}", Y_BACK, limits.rom("knee"))
-    shank.add_site(name=f"sole_{side}", pos=[0, 0, -geo.shank])
+    # the foot: welded to the lower leg, massless (its mass is in the lower leg's segment), its origin
+    # where the pedal's centre sits, its frame the lower leg's
+    foot = shank.add_body(name=f"foot_{side}", pos=[0, 0, -geo.shank])
+    f = human["foot"]
+    add_geom(rig, foot, Shape("ellipsoid", (0.5 * f.length, f.radius, f.radius),
+                              (0.25 * f.length, 0, PEDAL_RADIUS + f.radius), (1, 0, 0)))
+    foot.add_site(name=f"sole_{side}")
     if drive == "legs":
-        _cradle(spec, shank, geo, side)
+        _cradle(spec, foot, side)
         for joint, kind in ((f"hip_{side}", "hip"), (f"knee_{side}", "knee")):
             _motor(spec, joint, limits.strength(kind, human))
     else:  # legs placed kinematically: stiff servos follow the pedals, nothing touches them
         joint_servo(spec, [human["thigh"], lower], "hip", f"hip_{side}", 2 * math.pi * 4, 1.0, human)
         joint_servo(spec, [lower], "knee", f"knee_{side}", 2 * math.pi * 4, 1.0, human)
-    return [thigh.name, shank.name]
+    return [thigh.name, shank.name, foot.name]
 
 
-def _cradle(spec, shank, geo, side):
-    """Two faces meeting on the leg's axis, so a seated pedal's centre lies at the leg's end."""
-    apex = -geo.shank + PEDAL_RADIUS / math.cos(CRADLE)
+def _cradle(spec, foot, side):
+    """Two faces meeting on the leg's axis, so a seated pedal's centre lies at the foot's origin.
+
+    A force sensor at the sole reads what the pedal's contacts put on the (massless) foot, in its frame:
+    x across the lower leg, z along it. It is computed inside the physics step, like the contacts.
+    """
+    apex = PEDAL_RADIUS / math.cos(CRADLE)
     half, thick = 0.04, 0.005
     for sign, k in ((1, 0), (-1, 1)):
         along = np.array([sign * math.cos(CRADLE), 0, -math.sin(CRADLE)])    # the face, away from the apex
         normal = np.array([sign * math.sin(CRADLE), 0, math.cos(CRADLE)])    # out of the face, into the box
         pos = np.array([0, 0, apex]) + half * along + thick * normal
         angle = math.atan2(normal[0], normal[2])
-        shank.add_geom(name=f"cradle_{side}{k}", type=mujoco.mjtGeom.mjGEOM_BOX, size=[half, 0.03, thick],
-                       pos=pos, quat=[math.cos(angle / 2), 0, math.sin(angle / 2), 0], contype=0, conaffinity=0)
+        foot.add_geom(name=f"cradle_{side}{k}", type=mujoco.mjtGeom.mjGEOM_BOX, size=[half, 0.03, thick],
+                      pos=pos, quat=[math.cos(angle / 2), 0, math.sin(angle / 2), 0], contype=0, conaffinity=0)
         _pair(spec, f"pedal_{side}", f"cradle_{side}{k}", "pedal")
+    spec.add_sensor(name=f"pedal_force_{side}", type=mujoco.mjtSensor.mjSENS_FORCE,
+                    objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"sole_{side}")
 
 
 def _pair(spec, geom1, geom2, kind):

@@ -52,6 +52,19 @@ def _observed_status_text_set(self, text):
 bpy.types.WorkSpace.status_text_set = _observed_status_text_set
 
 
+# ---------------------------------------------------------------- has it drawn?
+
+DRAWS = {"WINDOW": 0}  # the viewport's main region (the sidebar's panels call no draw handlers)
+
+
+def _drawn(region_type):
+    DRAWS[region_type] += 1
+
+
+for _region_type in DRAWS:
+    bpy.types.SpaceView3D.draw_handler_add(_drawn, (_region_type,), _region_type, "POST_PIXEL")
+
+
 # ---------------------------------------------------------------- reading the screen
 
 def window():
@@ -124,6 +137,7 @@ def state():
         "is_dirty": bpy.data.is_dirty,
         "filepath": bpy.data.filepath,
         "undo_steps": _undo_steps(),
+        "draws": dict(DRAWS),
     }
     if op is not None:
         runner = getattr(op, "runner", None)
@@ -196,10 +210,10 @@ def scene_dump():
     settings = {}
     am = getattr(scene, "active_motion", None)
     if am is not None:
-        for task in am.bl_rna.properties.keys():
-            if task == "rna_type":
+        for prop in am.bl_rna.properties:
+            if prop.type != "POINTER" or prop.identifier == "rna_type":
                 continue
-            group = getattr(am, task)
+            task, group = prop.identifier, getattr(am, prop.identifier)
             settings[task] = {k: _plain(getattr(group, k)) for k in group.bl_rna.properties.keys()
                               if k not in ("rna_type", "name")}
     return {
@@ -264,12 +278,6 @@ def cmd_open_sidebar(args):
     return {"sidebar_shown": space.show_region_ui}
 
 
-def cmd_hide_splash(args):
-    """Preferences > Interface > Splash Screen off, for the next start (this user config only)."""
-    bpy.context.preferences.view.show_splash = False
-    return {"show_splash": bpy.context.preferences.view.show_splash}
-
-
 def cmd_dump(args):
     out = scene_dump()
     if args.get("poses"):
@@ -314,27 +322,38 @@ def cmd_save(args):
 
 
 def cmd_under_pointer(args):
-    """What the sidebar has under the pointer (the hovered button), as Blender's context tells it."""
+    """What the sidebar has under the pointer: the hovered field's property, or the hovered button's
+    Python command (Blender's own "Copy Python Command" of the hovered button, read back from the
+    clipboard). Hovering changes nothing; this is how the pilot finds a button before clicking it."""
     area, _, ui, _ = view3d()
-    out = {}
+    wm = bpy.context.window_manager
+    out = {"property": None, "command": None}
     with bpy.context.temp_override(window=window(), area=area, region=ui):
-        for name in ("property", "button_operator", "button_prop", "button_pointer"):
-            try:
-                v = getattr(bpy.context, name, None)
-            except Exception as e:
-                v = f"error {e}"
-            if isinstance(v, tuple):
-                v = [getattr(v[0], "name", str(v[0])), v[1], v[2]] if len(v) == 3 else str(v)
-            elif v is not None and hasattr(v, "bl_rna"):
-                v = v.bl_rna.identifier
-            out[name] = v
+        prop = bpy.context.property
+        if prop:
+            owner, path, index = prop
+            out["property"] = {"owner": owner.name, "path": path, "index": index}
+        wm.clipboard = ""
+        try:
+            bpy.ops.ui.copy_python_command_button()
+            out["command"] = wm.clipboard or None
+        except RuntimeError:  # its poll fails: no operator button under the pointer
+            pass
     return out
 
 
+def cmd_quit(args):
+    """File > Quit, right after this reply is written (no confirmation: the pilot has checked what it needs)."""
+    bpy.app.timers.register(lambda: bpy.ops.wm.quit_blender() and None, first_interval=0.2)
+    return {"quitting": True, "is_dirty": bpy.data.is_dirty}
+
+
 def cmd_redraw(args):
+    """Tag every area for redrawing; the reply has the viewport's draw count from before the tagging."""
+    count = DRAWS["WINDOW"]
     for area in window().screen.areas:
         area.tag_redraw()
-    return {}
+    return {"draws": count}
 
 
 COMMANDS = {name[4:]: fn for name, fn in globals().items() if name.startswith("cmd_")}
@@ -371,6 +390,8 @@ class Loop:
 
 
 def _start():
+    if "--hide-splash" in ARGS:  # Preferences > Interface > Splash Screen: off (this user config only)
+        bpy.context.preferences.view.show_splash = False
     loop = Loop(IO)
     write_json(os.path.join(IO, "driver-started.json"), {"time": time.time(), "pid": os.getpid()})
     bpy.app.timers.register(loop.tick, first_interval=POLL_S, persistent=True)

@@ -1,0 +1,93 @@
+"""Trajectory pieces of the juggler: quintic hand paths and the balls' discrete ballistics.
+
+The hand's path in each state is a quintic polynomial in Cartesian space, fixed by position, velocity and
+acceleration at both ends (the paper's "desired position, velocity and acceleration").
+
+The balls fly under MuJoCo's semi-implicit Euler step: v += g dt, then p += v dt. After a time tau that
+puts the ball at p + v tau + g (tau^2 + dt tau) / 2, a g dt tau / 2 below the textbook parabola (1.4 mm
+after 0.3 s at 1 ms, enough to make a velocity-matched catch bounce, measured_notes.md). Every prediction,
+fit and throw here uses that discrete form, so a free ball follows it to round-off.
+"""
+import numpy as np
+
+G = np.array([0.0, 0.0, -9.81])
+
+
+class Quintic:
+    """p(t) for t in [t0, t1]: a quintic in each coordinate; outside the interval it holds the end state."""
+
+    def __init__(self, t0, t1, p0, v0, a0, p1, v1, a1):
+        self.t0, self.t1 = float(t0), float(t1)
+        T = max(self.t1 - self.t0, 1e-6)
+        p0, v0, a0, p1, v1, a1 = (np.asarray(x, dtype=float) for x in (p0, v0, a0, p1, v1, a1))
+        h = p1 - p0
+        c3 = (20 * h - (8 * v1 + 12 * v0) * T - (3 * a0 - a1) * T * T) / (2 * T ** 3)
+        c4 = (-30 * h + (14 * v1 + 16 * v0) * T + (3 * a0 - 2 * a1) * T * T) / (2 * T ** 4)
+        c5 = (12 * h - 6 * (v1 + v0) * T + (a1 - a0) * T * T) / (2 * T ** 5)
+        self.c = np.array([p0, v0, 0.5 * a0, c3, c4, c5])
+        self.end = (p1, v1, a1)
+
+    def at(self, t, order=0):
+        """Position (order 0), velocity (1) or acceleration (2) at times `t` (scalar or array)."""
+        tau = np.clip(np.asarray(t, dtype=float) - self.t0, 0.0, self.t1 - self.t0)
+        scalar = tau.ndim == 0
+        tau = np.atleast_1d(tau)
+        if order == 0:
+            basis = np.vander(tau, 6, increasing=True)
+        elif order == 1:
+            basis = np.vander(tau, 5, increasing=True) * np.arange(1, 6)
+            basis = np.column_stack([np.zeros(len(tau)), basis])
+        else:
+            basis = np.vander(tau, 4, increasing=True) * np.array([2, 6, 12, 20])
+            basis = np.column_stack([np.zeros((len(tau), 2)), basis])
+        out = basis @ self.c
+        if order and np.any(np.asarray(t) > self.t1):
+            out[np.atleast_1d(np.asarray(t)) > self.t1] = 0.0 if order == 2 else self.end[1]
+        return out[0] if scalar else out
+
+    def state(self, t):
+        return self.at(t), self.at(t, 1), self.at(t, 2)
+
+
+def flight(p, v, tau, dt):
+    """The ball's position after `tau` seconds of free flight from position p and velocity v."""
+    tau = np.asarray(tau, dtype=float)[..., None]
+    return p + v * tau + 0.5 * G * (tau * tau + dt * tau)
+
+
+def flight_velocity(v, tau):
+    return v + G * np.asarray(tau, dtype=float)[..., None]
+
+
+def time_to_height(p, v, z, dt):
+    """Seconds until a ball at p, v comes down through height z (None if it never gets there)."""
+    a, b, c = 0.5 * G[2], v[2] + 0.5 * G[2] * dt, p[2] - z
+    disc = b * b - 4 * a * c
+    if disc < 0:
+        return None
+    tau = (-b - np.sqrt(disc)) / (2 * a)
+    return tau if tau > 0 else None
+
+
+def throw_velocity(p0, p1, duration, dt):
+    """The release velocity that carries a ball from p0 to p1 in `duration` seconds of flight."""
+    return (np.asarray(p1) - np.asarray(p0)) / duration - 0.5 * G * (duration + dt)
+
+
+class ParabolaFit:
+    """Position and velocity now from the ball's last few positions, least squares on the discrete flight.
+
+    The samples are the ball's positions at the control ticks (every `spacing` s); with gravity known the
+    model is linear in the unknown position and velocity, so the fit is one fixed matrix product.
+    """
+
+    def __init__(self, samples, spacing, dt):
+        tau = -spacing * np.arange(samples)[::-1]
+        self.drop = 0.5 * G * (tau * tau + dt * tau)[:, None]
+        self.solver = np.linalg.pinv(np.column_stack([np.ones(samples), tau]))
+        self.samples = samples
+
+    def __call__(self, positions):
+        """(p, v) now from `positions` (samples, 3), oldest first."""
+        pv = self.solver @ (positions - self.drop)
+        return pv[0], pv[1]

@@ -1,0 +1,115 @@
+"""Vanilla (asynchronous) siteswaps: validation, landing states and transitions (physics_facts section 5).
+
+A siteswap lists throws, one per beat, the hands alternating; a throw of n is thrown again n beats later
+(odd throws cross to the other hand, even ones come back to the thrower; 2 is a ball held in the hand,
+0 an empty beat). A pattern is valid when the average of the throws is a whole number of balls (the
+average theorem) and no two balls land on the same beat, i.e. the values (t_i + i) mod n are all
+distinct (the permutation test). 432 averages 3 but fails: 4+0 and 3+1 both land on beat 1 (mod 3).
+
+The landing state before a beat is the set of coming beats at which a ball lands, as a bit mask (bit i:
+a ball lands i beats from now). Transitions between patterns search these states breadth first.
+"""
+from collections import deque
+
+from ..errors import InputError
+
+MAX_THROW = 7
+BALLS = (3, 5)
+OPTION = "--pattern"
+
+
+def parse(text, option=OPTION):
+    """The throws of siteswap `text` (a string of digits), checked; InputError with the reason if not."""
+    text = str(text).strip()
+    allowed = "a vanilla siteswap: digits 0-7 whose average is 3 to 5 balls (e.g. 3, 51, 531, 441)"
+    if not text or not text.isdigit():
+        raise InputError(option, text, f"not a siteswap; {allowed}")
+    values = [int(c) for c in text]
+    if max(values) > MAX_THROW:
+        raise InputError(option, text, f"throws go up to {MAX_THROW}; {allowed}")
+    check(values, text, option)
+    return values
+
+
+def check(values, text=None, option=OPTION):
+    """Raise InputError unless `values` pass the average and permutation rules with 3 to 5 balls."""
+    text = text or "".join(map(str, values))
+    n, total = len(values), sum(values)
+    if total % n:
+        raise InputError(option, text, f"the average of the throws, {total}/{n}, is not a whole number of balls "
+                                       "(average theorem)")
+    balls = total // n
+    if not BALLS[0] <= balls <= BALLS[1]:
+        raise InputError(option, text, f"{balls} balls; the juggler juggles {BALLS[0]} to {BALLS[1]}")
+    seen = {}
+    for i, t in enumerate(values):
+        land = (t + i) % n
+        if land in seen:
+            j = seen[land]
+            raise InputError(option, text, f"two balls land together: the throws {values[j]} (beat {j}) and {t} "
+                                           f"(beat {i}) both land on beat {land} (mod {n}), (t_i + i) mod n repeats")
+        seen[land] = i
+    return balls
+
+
+def balls(values):
+    return sum(values) // len(values)
+
+
+def state(values, phase):
+    """Landing state just before throw number `phase` of the periodic pattern `values`."""
+    n, mask = len(values), 0
+    for back in range(1, MAX_THROW * n + 1):
+        t = values[(phase - back) % n]
+        if t - back >= 0:
+            mask |= 1 << (t - back)
+    return mask
+
+
+def throw(mask, value):
+    """The state after throwing `value` from state `mask`, or None where the throw is not possible."""
+    has_ball = mask & 1
+    if value == 0:
+        return mask >> 1 if not has_ball else None
+    if not has_ball or (mask >> 1) & (1 << (value - 1)):
+        return None
+    return (mask >> 1) | (1 << (value - 1))
+
+
+#: throws tried first in a transition: ordinary throws before holds, empty beats and quick passes
+PREFERRED = (3, 4, 5, 2, 6, 1, 7, 0)
+
+
+def transition(mask, values):
+    """(throws, phase): the shortest throws from state `mask` into pattern `values`, entering at `phase`."""
+    targets = {}
+    for phase in range(len(values)):
+        targets.setdefault(state(values, phase), phase)
+    if mask in targets:
+        return [], targets[mask]
+    seen, queue = {mask}, deque([(mask, [])])
+    while queue:
+        cur, path = queue.popleft()
+        for v in PREFERRED:
+            nxt = throw(cur, v)
+            if nxt is None or nxt in seen:
+                continue
+            if nxt in targets:
+                return path + [v], targets[nxt]
+            seen.add(nxt)
+            queue.append((nxt, path + [v]))
+    raise ValueError(f"no transition from state {mask:b} into {values}")
+
+
+def start_phase(values):
+    """Where to start a pattern from rest with one ball in each hand: the first two throws are real throws
+    (not 0 or 1), so the balls for beats 0 and 1 are already caught and the rest are in the air."""
+    n = len(values)
+    for phase in range(n):
+        a, b = values[phase], values[(phase + 1) % n]
+        if a not in (0, 1) and b != 0 and state(values, phase) & 3 == 3:
+            return phase
+    for phase in range(n):
+        if values[phase] not in (0, 1):
+            return phase
+    return 0

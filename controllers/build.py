@@ -157,3 +157,12 @@ def chain_inertia(segments):
         total += seg.inertia_com + seg.mass * (start + seg.com_offset) ** 2
         start += seg.length
     return total
+
+
+def compile_exact(spec):
+    """The model compiled from the MJCF text that the trace will carry, so the two agree to the last digit.
+
+    `to_xml` writes six significant digits; compiling the spec directly would simulate the unrounded
+    numbers, and body positions recomputed from the trace's MJCF would drift by micrometres.
+    """
+    return mujoco.MjModel.from_xml_string(spec.to_xml())

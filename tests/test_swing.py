@@ -81,3 +81,16 @@ def test_other_start_angles_pump_too(start):
     a = result.trace.arrays()
     p = peaks(a["t"], a["sig_swing_angle"])
     assert max(v for _, v in p[-2:]) >= max(np.radians(25), 2 * np.radians(abs(start)))
+
+
+def test_other_bodies_pump_too():
+    """The paper's discussion: an adult pumps differently from the child; the same controller still pumps."""
+    result = simulate(swing.scenario(swing.Settings(schedule="pump:20", height=1.75, mass=70.0)))
+    a = result.trace.arrays()
+    p = peaks(a["t"], a["sig_swing_angle"])
+    assert max(v for _, v in p[-2:]) >= np.radians(25)
+
+
+def test_a_body_that_cannot_reach_the_rope_is_refused():
+    with pytest.raises(InputError, match="--height"):
+        swing.scenario(swing.Settings(height=0.95, mass=14.0))

@@ -76,7 +76,9 @@ def _check_ride(arrays, stretches):
     assert np.abs(arrays["sig_stem_angle"]).max() < STEM_LIMIT
     assert arrays["sig_pedal_force"][..., 1].min() >= PULL_LIMIT
     for mode, target, start, end in stretches:
-        inside = (t >= start) & (t < end - 1e-9)
+        # a sample at a command's first instant comes before that control step: it belongs to the last
+        first = t >= start if start == 0 else t > start + 1e-9
+        inside = first & (t < end - 1e-9)
         if mode == "x":
             x0 = x[inside][0]
             tail = inside & (t >= t[inside][-1] - 3.0)
@@ -120,7 +122,8 @@ def test_pedal_force_equals_the_contact_constraints_forces():
     feet = {m.geom(f"cradle_{s}{k}").id: i for i, s in enumerate(unicycle_model.SIDES) for k in (0, 1)}
     checked = 0
     while not runner.done:
-        runner.advance(50)
+        runner.advance(20)
+        mujoco.mj_forward(m, d)        # contacts, sensors and frames of one and the same state
         total = np.zeros((2, 3))
         for i in range(d.ncon):
             con, f = d.contact[i], np.zeros(6)
@@ -131,21 +134,25 @@ def test_pedal_force_equals_the_contact_constraints_forces():
             elif con.geom[0] in feet:
                 total[feet[con.geom[0]]] -= on_geom2
         for side, name in enumerate(unicycle_model.SIDES):
-            r = d.xmat[m.body(f"foot_{name}").id].reshape(3, 3)   # the frame of the last step's contacts
+            r = d.xmat[m.body(f"shank_{name}").id].reshape(3, 3)
             local = r.T @ total[side]
-            assert scn.controller.pedal_forces()[side] == pytest.approx(local[[0, 2]], abs=1.0)
+            assert scn.controller.pedal_forces()[side] == pytest.approx(local[[0, 2]], abs=1e-6)
+            assert local[2] > 0.0
         checked += 1
     assert checked > 10
 
 
-def test_desired_pedal_forces_press_and_stay_inside_the_grip():
+def test_planned_pedal_forces_press_and_stay_inside_the_grip():
     c = unicycle_control
-    for arm_a, arm_b in ((0.15, 0.0), (0.0, -0.15), (-0.12, 0.09), (0.1, 0.1)):
-        for torque in (-60.0, -5.0, 0.0, 20.0, 80.0):
-            along, across, made, short = c.pedal_force(c.PRELOAD, torque / arm_b if arm_b else 0.0, arm_a, arm_b)
-            assert along >= c.PRESS_MIN - 1e-9 and abs(across) <= c.GRIP * along + 1e-9
-            if made:
-                assert along * arm_a + across * arm_b == pytest.approx(c.PRELOAD * arm_a + (torque if arm_b else 0.0))
+    arms = [(0.15, 0.0), (0.0, -0.15), (-0.12, 0.09), (0.1, 0.1), (-0.06, -0.137)]
+    for arm_a, arm_b in arms:
+        for along0 in (0.0, 150.0, 400.0):
+            for across0 in (-500.0, -60.0, 0.0, 90.0, 700.0):
+                along, across, made, short = c.pedal_force(along0, across0, arm_a, arm_b)
+                assert along >= c.PRESS_MIN - 1e-9 and abs(across) <= c.GRIP * along + 1e-9
+                wanted = along0 * arm_a + across0 * arm_b
+                assert along * arm_a + across * arm_b + short == pytest.approx(wanted, abs=1e-9)
+                assert made == (short == 0.0)
 
 
 def test_leg_torques_are_the_jacobian_transpose():

@@ -12,6 +12,7 @@ import mujoco
 import numpy as np
 
 from .. import bodies
+from ..build import compile_exact
 from ..errors import InputError
 from ..kinematics import close_loop
 from ..servo import Gains
@@ -115,7 +116,7 @@ def scenario(settings):
 def _balanced_model(riders):
     """(spec, rig, model, data) with the heavier rider moved in until the riders' weights balance."""
     spec, rig, _ = model_.build(riders)
-    model = spec.compile()
+    model = compile_exact(spec)
     data = mujoco.MjData(model)
     postures = {p: solve_posture(model, data, p) for p in riders}
     pose(model, data, postures, 0.0)
@@ -130,7 +131,7 @@ def _balanced_model(riders):
                          f"against {riders[light].mass:g} kg the riders balance only with this one "
                          f"{seats[heavy]:.2f} m from the pivot (at least {MIN_SEAT} m): choose closer masses")
     spec, rig, _ = model_.build(riders, seats)
-    model = spec.compile()
+    model = compile_exact(spec)
     return spec, rig, model, mujoco.MjData(model)
 
 

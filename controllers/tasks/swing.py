@@ -6,6 +6,7 @@ import mujoco
 import numpy as np
 
 from .. import bodies
+from ..build import compile_exact
 from ..errors import InputError
 from ..kinematics import close_loop
 from ..sim import Scenario
@@ -55,7 +56,7 @@ def scenario(settings):
     s = settings.resolved()
     human = bodies.child(s.height, s.mass)
     spec, rig, _ = swing_model.build(human)
-    model = spec.compile()
+    model = compile_exact(spec)
     data = mujoco.MjData(model)
     postures = solve_postures(model)
     ctrl = SwingController(model, data, sched.parse(s.schedule, COMMANDS), postures,

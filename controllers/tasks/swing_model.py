@@ -19,7 +19,8 @@ from ..build import Rig, Shape, Y_BACK, Y_FWD, add_geom, hinge, joint_servo, new
 
 PIVOT_HEIGHT = 2.6
 ROPE = 2.0            # pivot to seat, physics_facts section 3 (2.0-2.5 m typical)
-GRIP_HEIGHT = 0.62    # hands on the rope above the seat (tuned with the postures for the pump)
+GRIP_HEIGHT = 0.62    # hands on the rope above the seat for the 1.28 m child (tuned with the postures)
+GRIP_PER_HEIGHT = GRIP_HEIGHT / 1.28   # another body holds the rope at the same place on itself
 LIMBS = 2             # each planar limb is the pair
 
 #: joint: (kind for strength and range, natural frequency rad/s, damping ratio)
@@ -50,8 +51,9 @@ def build(human):
     rig = Rig(characters={CHARACTER: []}, props=["frame", "top_rod", "lower_rod"])
     rig.curves = {name: (CHARACTER, f"sig_{name}") for name in ("knee", "knee_desired", "elbow", "elbow_desired")}
     _frame(spec, rig)
-    lower = _rods(spec, rig)
-    gains = _child(spec, rig, lower, human)
+    grip = GRIP_PER_HEIGHT * human.height
+    lower = _rods(spec, rig, grip)
+    gains = _child(spec, rig, lower, human, grip)
     _grip(spec)
     return spec, rig, gains
 
@@ -70,11 +72,11 @@ def _frame(spec, rig):
             add_geom(rig, frame, Shape("cylinder", (0.04, half), tuple(mid), tuple(axis / (2 * half)), "wood"))
 
 
-def _rods(spec, rig):
+def _rods(spec, rig, grip):
     top = spec.body("frame").add_body()
     top.name = "top_rod"
     hinge(top, "swing_pivot", Y_FWD, (-np.pi * 0.9, np.pi * 0.9), armature=0.0)
-    l1 = ROPE - GRIP_HEIGHT
+    l1 = ROPE - grip
     set_inertia(top, 0.8, (0, 0, -l1 / 2), (0.8 * l1 ** 2 / 12, 0.8 * l1 ** 2 / 12, 1e-4))
     for y in (-0.2, 0.2):
         add_geom(rig, top, Shape("cylinder", (0.008, l1 / 2), (0, y, -l1 / 2), (0, 0, 1), "rope"))
@@ -83,7 +85,7 @@ def _rods(spec, rig):
     lower.name = "lower_rod"
     lower.pos = np.array([0.0, 0.0, -l1])
     hinge(lower, "rope_pivot", Y_FWD, (-np.pi * 0.9, np.pi * 0.9), armature=0.0)
-    l2 = GRIP_HEIGHT
+    l2 = grip
     set_inertia(lower, 1.5, (0, 0, -0.8 * l2), (0.06, 0.06, 0.01))
     for y in (-0.2, 0.2):
         add_geom(rig, lower, Shape("cylinder", (0.008, l2 / 2), (0, y, -l2 / 2), (0, 0, 1), "rope"))
@@ -91,10 +93,10 @@ def _rods(spec, rig):
     return lower
 
 
-def _child(spec, rig, lower, human):
+def _child(spec, rig, lower, human, grip):
     s = {k: (v.scaled(LIMBS) if k not in ("head", "torso", "pelvis") else v) for k, v in human.segments.items()}
     bones = rig.characters[CHARACTER]
-    pelvis = segment_body(rig, lower, "pelvis", s["pelvis"], (0, 0, -GRIP_HEIGHT), (0, 0, 1), "ellipsoid")
+    pelvis = segment_body(rig, lower, "pelvis", s["pelvis"], (0, 0, -grip), (0, 0, 1), "ellipsoid")
     hinge(pelvis, "seat_pivot", Y_FWD, (-np.pi, np.pi), armature=0.0)
     torso = segment_body(rig, pelvis, "torso", s["torso"], (0, 0, s["pelvis"].length), (0, 0, 1), "ellipsoid")
     head = segment_body(rig, torso, "head", s["head"], (0, 0, s["torso"].length), (0, 0, 1), "ellipsoid")

@@ -21,7 +21,10 @@ import sys
 import time
 import traceback
 
+import math
+
 import bpy
+from mathutils import Euler
 
 ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 IO = ARGS[ARGS.index("--io") + 1] if "--io" in ARGS else "/work/out/real/ui/io"
@@ -297,22 +300,45 @@ def cmd_set(args):
 
 
 def cmd_frame(args):
-    """Go to a frame and frame the baked rig in the viewport (View > Frame All), for a screenshot."""
+    """For a screenshot of the bake: go to a frame ("peak": the frame of the widest swing) and show the
+    baked objects alone, framed, from the front and a little above (View > Local View)."""
     scene = bpy.context.scene
-    scene.frame_set(args["frame"])
+    baked = [ob for ob in scene.objects if any(c.name.startswith("Active Motion") for c in ob.users_collection)]
+    frame = args["frame"]
+    if frame == "peak":
+        frame = _widest_frame(scene, [ob for ob in baked if ob.type == "ARMATURE"])
+    scene.frame_set(frame)
     area, main, _, space = view3d()
-    if args.get("hide_sidebar"):
-        space.show_region_ui = False
-    if args.get("view"):
-        with bpy.context.temp_override(window=window(), area=area, region=main):
-            if args["view"] == "camera" and scene.camera is not None:
-                space.region_3d.view_perspective = "CAMERA"
-                bpy.ops.view3d.view_center_camera()
-            else:
-                bpy.ops.view3d.view_all(center=False)
     space.shading.type = args.get("shading", space.shading.type)
+    with bpy.context.temp_override(window=window(), area=area, region=main):
+        if baked:
+            bpy.ops.object.select_all(action="DESELECT")
+            for ob in baked:
+                ob.select_set(True)
+            bpy.context.view_layer.objects.active = baked[0]
+            space.region_3d.view_perspective = "PERSP"
+            space.region_3d.view_rotation = Euler((math.radians(78), 0.0, math.radians(20))).to_quaternion()
+            if space.local_view is None:
+                bpy.ops.view3d.localview(frame_selected=True)
+            else:
+                bpy.ops.view3d.view_selected()
     area.tag_redraw()
-    return {"frame": scene.frame_current}
+    return {"frame": scene.frame_current, "objects": [ob.name for ob in baked]}
+
+
+def _widest_frame(scene, rigs):
+    """The frame where the rigs' root bone is farthest from its mean position (the swing's highest point)."""
+    if not rigs:
+        return scene.frame_start
+    rig = rigs[0]
+    root = next(pb for pb in rig.pose.bones if pb.parent is None)
+    frames = list(range(scene.frame_start, scene.frame_end + 1, 2))
+    xs = []
+    for f in frames:
+        scene.frame_set(f)
+        xs.append((rig.matrix_world @ root.head).x)
+    mean = sum(xs) / len(xs)
+    return max(zip(frames, xs), key=lambda fx: abs(fx[1] - mean))[0]
 
 
 def cmd_save(args):

@@ -30,7 +30,8 @@ import traceback
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from blender_ui import Blender, Failure, Screen, mean_abs_diff, wait_until  # noqa: E402
 
-TASK_SETTINGS = {"start_angle": 15.0, "seed": 3}   # set before the runs; must survive save and reopen
+TASK_SETTINGS = {"start_angle": 15.0, "seed": 3, "seconds": 40.0}  # for the bake; must survive save, reopen
+ESC_SECONDS = 240.0   # the run cancelled with Esc is long, so that Esc lands well before its end
 POSE_FRAMES = [1, 60, 240, 480, 961]              # evaluated bone positions compared after reopening
 
 
@@ -233,9 +234,10 @@ class Pilot:
                 f"'Simulate Swing' at ({x:.0f}, {y:.0f}); screenshots {full}, {crop}")
 
     def step_settings(self):
-        got = self.blender.ask("set", task="swing", values=TASK_SETTINGS)
-        if any(abs(got[k] - v) > 1e-6 for k, v in TASK_SETTINGS.items()):
-            raise Failure(f"settings asked {TASK_SETTINGS}, the scene has {got}")
+        values = dict(TASK_SETTINGS, seconds=ESC_SECONDS)
+        got = self.blender.ask("set", task="swing", values=values)
+        if any(abs(got[k] - v) > 1e-6 for k, v in values.items()):
+            raise Failure(f"settings asked {values}, the scene has {got}")
         self.before = self.dump("before.json")
         self.screen.move(*self.viewport_point())
         self.redrawn()
@@ -285,31 +287,33 @@ class Pilot:
                 f"after-esc.json equals before.json (objects, actions, collections, frame range, settings)")
 
     def step_bake(self):
+        self.blender.ask("set", task="swing", values={"seconds": TASK_SETTINGS["seconds"]})
+        self.before_bake = self.dump("before-bake.json")
         start = time.time()
         self.click_button("swing")
-        self.blender.wait_state("the second run to start", lambda s: s["simulating"], 20)
+        self.blender.wait_state("the run to start", lambda s: s["simulating"], 20)
         self.blender.wait_state("the run to finish", lambda s: not s["simulating"], 300)
         seconds = time.time() - start
         self.baked = self.dump("baked.json", poses=True)
-        problems, summary = judge_bake(self.before, self.baked)
+        problems, summary = judge_bake(self.before_bake, self.baked)
         if problems:
             raise Failure("the bake is incomplete: " + "; ".join(problems))
-        return f"full run in {seconds:.1f} s; {summary}; baked.json"
+        return f"seconds = {TASK_SETTINGS['seconds']:g}; full run in {seconds:.1f} s; {summary}; baked.json"
 
     def step_undo(self):
         self.screen.key("ctrl+z", *self.viewport_point())
 
         def undone():
             now = self.blender.ask("dump")
-            return now if not compare(self.before, now, ("objects", "actions", "frame_start", "frame_end")) else None
+            return now if not compare(self.before_bake, now, ("objects", "actions", "frame_start", "frame_end")) else None
         try:
             undone_dump = wait_until("one Ctrl+Z to restore the scene of before the bake", undone, 20, 0.2)
         except Failure:
             now = self.dump("after-undo.json")
             raise Failure("after one Ctrl+Z the scene is not as before the bake: "
-                          + "; ".join(compare(self.before, now, ("objects", "actions", "frame_start", "frame_end"))))
+                          + "; ".join(compare(self.before_bake, now, ("objects", "actions", "frame_start", "frame_end"))))
         self.save_json("after-undo.json", undone_dump)
-        diffs = compare(self.before, undone_dump, ("collections", "settings"))
+        diffs = compare(self.before_bake, undone_dump, ("collections", "settings"))
         if diffs:
             raise Failure("after Ctrl+Z the objects are back, but: " + "; ".join(diffs))
         self.screen.key("ctrl+shift+z", *self.viewport_point())
@@ -358,8 +362,7 @@ class Pilot:
                 f"{POSE_FRAMES} equal; rigs {arm}; reopened.json")
 
     def step_viewport(self):
-        frame = self.args.frame
-        self.blender.ask("frame", frame=frame, view="camera", shading="SOLID")
+        frame = self.blender.ask("frame", frame=self.args.frame, shading="SOLID")["frame"]
         self.screen.move(*self.viewport_point())
         self.redrawn(3)
         shot = Screen.shot(os.path.join(self.shots, "swing-viewport.png"))
@@ -369,7 +372,7 @@ class Pilot:
         self.blender.wait_exit(30)
         self.blender.log.close()
         self.blender = None
-        return f"frame {frame} of the baked swing through the scene camera: {shot}, {crop}"
+        return f"frame {frame} of the baked swing (local view of the baked objects): {shot}, {crop}"
 
     def step_log(self):
         """Python errors in Blender's own output are failures too (an add-on's draw() can fail silently)."""
@@ -457,7 +460,8 @@ def main():
     ap.add_argument("--user", required=True, help="BLENDER_USER_RESOURCES with the extension installed")
     ap.add_argument("--out", default="/work/out/real/ui", help="JSON, logs and the saved .blend")
     ap.add_argument("--shots", default="/work/out/ui", help="the screenshots")
-    ap.add_argument("--frame", type=int, default=240, help="the baked frame shown in the viewport screenshot")
+    ap.add_argument("--frame", default="peak", type=lambda v: v if v == "peak" else int(v),
+                    help='the baked frame in the viewport screenshot ("peak": the widest swing)')
     p = Pilot(ap.parse_args())
     steps = [
         ("start", p.step_start, []),
@@ -467,7 +471,7 @@ def main():
         ("settings", p.step_settings, ["start"]),
         ("progress", p.step_progress, ["sections", "settings"]),
         ("esc", p.step_esc, ["progress"]),
-        ("bake", p.step_bake, ["sections", "settings"]),
+        ("bake", p.step_bake, ["sections", "settings"]),  # runs after a failed Esc step too
         ("undo", p.step_undo, ["bake"]),
         ("save-quit", p.step_save_quit, ["bake"]),
         ("reopen", p.step_reopen, ["save-quit"]),

@@ -1,0 +1,150 @@
+"""The throw program: beats, the throw on each beat, which ball lands where, and pattern transitions.
+
+Beat k falls at time t_k, the hands alternating (even beats the right hand). A beat's throw value is
+committed when its hand catches the ball for it (in beat order), so a pattern change requested by the
+user takes effect at the next catch, the paper's "waiting until the first ball in a pattern is caught":
+from the landing state there, the shortest transition throws (siteswap.transition) lead into the new
+pattern, whose beat, dwell, release and catch positions then apply. Beat times already promised to a
+ball in the air never move.
+"""
+from collections import deque
+from dataclasses import dataclass, field
+
+from . import juggle_patterns as jp
+from . import siteswap
+
+
+def hand_of(k):
+    """0 left, 1 right: the right hand throws on even beats."""
+    return 1 - (k % 2)
+
+
+@dataclass
+class Slot:
+    k: int
+    t: float
+    pattern: int
+    value: int = None         # the throw on this beat, once committed
+    ball: int = None          # the ball that is thrown on this beat
+    arrives: int = None       # the throw that brings it (its value)
+    catch_time: float = None  # when the hand is to catch it (None: held from an earlier beat)
+    catch_point: tuple = None
+
+    @property
+    def hand(self):
+        return hand_of(self.k)
+
+
+@dataclass
+class Program:
+    patterns: list            # Pattern objects, indexed by sig_pattern
+    current: int = 0
+    slots: dict = field(default_factory=dict)
+    queue: deque = field(default_factory=deque)   # (value, pattern) committed next, before the pattern
+    phase: int = 0
+    committed: int = 0        # the first beat whose value is not committed yet
+    pending: int = None       # a pattern asked for, switched to at the next commit
+    transitions: list = field(default_factory=list)   # (t, from, to) as they happen
+
+    def start(self, t0):
+        """Beat 0 at t0, the pattern in steady state before it: (balls in hands, balls in the air).
+
+        Balls landing on beats 0 and 1 start in the right and left hands; each other ball is in the air on
+        the throw that brings it, thrown on a beat before 0. Returns ({beat: ball} held,
+        [(ball, throw slot, landing slot)] in the air)."""
+        p = self.patterns[self.current]
+        self.phase = siteswap.start_phase(list(p.values))
+        self.slots[0] = Slot(0, t0, self.current)
+        held, air, ball = {}, [], 0
+        n = len(p.values)
+        for back in range(1, siteswap.MAX_THROW * n + 1):
+            value = p.values[(self.phase - back) % n]
+            land = value - back
+            if land < 0 or value == 0:
+                continue
+            thrown = Slot(-back, t0 - back * p.beat, self.current, value)
+            target = self.slot(land)
+            target.ball, target.arrives = ball, value
+            if land in (0, 1):
+                held[land] = ball
+            else:
+                self._promise(thrown, target)
+                air.append((ball, thrown, target))
+            ball += 1
+        return held, air
+
+    def slot(self, k):
+        """Beat k, its time fixed when first asked for (at the beat of the pattern then in force)."""
+        last = max(self.slots)
+        while last < k:
+            prev = self.slots[last]
+            self.slots[last + 1] = Slot(last + 1, prev.t + self.patterns[self.current].beat, self.current)
+            last += 1
+        return self.slots[k]
+
+    def request(self, pattern):
+        self.pending = None if pattern == self.current else pattern
+
+    def commit(self, k, t):
+        """The throw on beat k (committing every beat before it in order); switches pattern if asked."""
+        while self.committed <= k:
+            s = self.slot(self.committed)
+            if self.pending is not None:
+                self._switch(s.k, t)
+            s.value, s.pattern = self._next_value()
+            if s.ball is None and s.value:
+                s.value = 0       # its ball was dropped: the beat stays empty
+            if s.value:
+                self._land(s)
+            self.committed += 1
+        return self.slots[k].value
+
+    def _next_value(self):
+        if self.queue:
+            return self.queue.popleft()
+        p = self.patterns[self.current]
+        value = p.values[self.phase]
+        self.phase = (self.phase + 1) % len(p.values)
+        return value, self.current
+
+    def _switch(self, k, t):
+        mask = 0
+        for i in range(siteswap.MAX_THROW + 1):
+            s = self.slots.get(k + i)
+            if s is not None and s.ball is not None:
+                mask |= 1 << i
+        new = self.patterns[self.pending]
+        throws, phase = siteswap.transition(mask, list(new.values))
+        self.queue = deque((v, self.pending) for v in throws)
+        self.transitions.append((t, self.current, self.pending))
+        self.current, self.phase, self.pending = self.pending, phase, None
+
+    def _land(self, s):
+        target = self.slot(s.k + s.value)
+        target.ball, target.arrives = s.ball, s.value
+        if s.value == 2:
+            target.catch_time = None   # held: the ball never leaves the hand
+        else:
+            self._promise(s, target)
+
+    def _promise(self, thrown, target):
+        p = self.patterns[thrown.pattern]
+        target.catch_time = target.t - jp.catch_dwell(p, thrown.value)
+        target.catch_point = jp.catch_point(target.hand, thrown.value)
+
+    def peek(self, k):
+        """The value beat k will get if nothing changes (committed or not)."""
+        if k < self.committed:
+            return self.slots[k].value
+        i = k - self.committed
+        if i < len(self.queue):
+            return self.queue[i][0]
+        p = self.patterns[self.current]
+        return p.values[(self.phase + i - len(self.queue)) % len(p.values)]
+
+    def will_land(self, k):
+        """Whether a ball is (or, as the program stands, will be) thrown on beat k."""
+        if self.slot(k).ball is not None:
+            return True
+        return any(j + self.peek(j) == k for j in range(max(0, k - siteswap.MAX_THROW), k)
+                   if j >= self.committed)

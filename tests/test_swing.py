@@ -91,6 +91,7 @@ def test_other_bodies_pump_too():
     assert max(v for _, v in p[-2:]) >= np.radians(25)
 
 
-def test_a_body_that_cannot_reach_the_rope_is_refused():
-    with pytest.raises(InputError, match="--height"):
-        swing.scenario(swing.Settings(height=0.95, mass=14.0))
+@pytest.mark.parametrize("height,mass", [(0.95, 14.0), (2.0, 90.0)])
+def test_small_and_tall_bodies_hold_the_rope(height, mass):
+    scn = swing.scenario(swing.Settings(seconds=1.0, height=height, mass=mass))
+    assert np.linalg.norm(scn.data.site("palm").xpos - scn.data.site("rope_grip").xpos) < 1e-3

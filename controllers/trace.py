@@ -35,6 +35,7 @@ class TraceRecorder:
         nq, nv = model.nq, model.nv
         self.qpos, self.qvel, self.ctrl = self.state[:, :nq], self.state[:, nq:nq + nv], self.state[:, nq + nv:]
         self.act_force = np.empty((n, model.nu))
+        self.sensordata = np.empty((n, model.nsensordata)) if model.nsensordata else None
         self.xpos = np.empty((n, model.nbody, 3))
         self.xquat = np.empty((n, model.nbody, 4))
         self.signals = {name: np.empty((n, *shape)) for name, shape in signal_shapes.items()}
@@ -49,6 +50,8 @@ class TraceRecorder:
         self.act_force[i] = d.actuator_force
         self.xpos[i] = d.xpos
         self.xquat[i] = d.xquat
+        if self.sensordata is not None:
+            self.sensordata[i] = d.sensordata
         for name, value in signals().items():
             self.signals[name][i] = value
         for m in self.machines:
@@ -62,7 +65,10 @@ class TraceRecorder:
         out.update(self.signals)
         out = {k: v[: self.count] for k, v in out.items()}
         if self.derive is not None:
-            out.update(self.derive(dict(out, ctrl=self.ctrl[: self.count])))
+            extra = {"ctrl": self.ctrl[: self.count]}
+            if self.sensordata is not None:
+                extra["sensordata"] = self.sensordata[: self.count]
+            out.update(self.derive(dict(out, **extra)))
         return out
 
 

@@ -136,7 +136,8 @@ def test_pedal_force_equals_the_contact_constraints_forces():
         for side, name in enumerate(unicycle_model.SIDES):
             r = d.xmat[m.body(f"shank_{name}").id].reshape(3, 3)
             local = r.T @ total[side]
-            assert scn.controller.pedal_forces()[side] == pytest.approx(local[[0, 2]], abs=1e-6)
+            sensed = -d.sensordata[scn.controller.sensors].reshape(2, 2)[side]   # what the trace records
+            assert sensed == pytest.approx(local[[0, 2]], abs=1e-6)
             assert local[2] > 0.0
         checked += 1
     assert checked > 10

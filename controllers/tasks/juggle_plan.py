@@ -45,6 +45,10 @@ class Quintic:
             out[np.atleast_1d(np.asarray(t)) > self.t1] = 0.0 if order == 2 else self.end[1]
         return out[0] if scalar else out
 
+    def poly(self, t):
+        """Positions at times `t` (array) on the polynomial itself, not held past the ends."""
+        return np.vander(np.asarray(t, dtype=float) - self.t0, 6, increasing=True) @ self.c
+
     def state(self, t):
         return self.at(t), self.at(t, 1), self.at(t, 2)
 

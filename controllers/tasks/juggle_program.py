@@ -132,6 +132,12 @@ class Program:
         target.catch_time = target.t - jp.catch_dwell(p, thrown.value)
         target.catch_point = jp.catch_point(target.hand, thrown.value)
 
+    def lose(self, ball):
+        """A ball that was not caught: the beats still waiting for it stay empty."""
+        for s in self.slots.values():
+            if s.ball == ball and s.k >= self.committed:
+                s.ball = None
+
     def peek(self, k):
         """The value beat k will get if nothing changes (committed or not)."""
         if k < self.committed:

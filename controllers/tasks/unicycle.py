@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import mujoco
 
 from .. import bodies
+from ..build import compile_exact
 from ..errors import InputError
 from ..sim import Scenario
 from .common import check_range, check_seconds
@@ -21,7 +22,7 @@ from .unicycle_model import leg_ik
 CONTROL_DT = 0.02        # 50 Hz: the balance's time constant is about 0.3 s (physics_facts section 6)
 DEFAULT_SECONDS = 15.0   # figure 12's clip
 DEFAULT_TARGET_X = 5.0
-RIDER_TOP_SPEED = 3.0    # m/s: a target beyond this is more than a rider on a 24 inch wheel can do
+RIDER_TOP_SPEED = 2.5    # m/s: past this (94 rpm at 3 m/s) a knee straightens and a foot leaves its pedal
 TARGET_RANGE = 1000.0    # m: a position target within a kilometre of the start
 DRIVES = ("legs", "hub")
 SCHEDULE_HELP = 'commands mode=value:seconds in order, e.g. "x=5:10,v=1.0:10" (x in m, v in m/s)'
@@ -131,7 +132,7 @@ def scenario(settings):
     s = settings.resolved()
     human = bodies.adult(s.height, s.mass)
     spec, rig, geo = unicycle_model.build(human, s.drive)
-    model = spec.compile()
+    model = compile_exact(spec)
     data = mujoco.MjData(model)
     balance(model, data, geo)
     ctrl = UnicycleController(model, data, geo, s.plan(s.seconds), s.max_speed, CONTROL_DT, s.drive)

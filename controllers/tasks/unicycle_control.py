@@ -6,13 +6,13 @@ the bent legs move the balance point to a stem angle of about -0.04 rad, which t
 and turn into a standing offset of tens of cm (measured_notes.md). k_xdot is negative in this form: to
 speed up, the wheel is first held back so the rider leans forward.
 
-There is no hub motor: the legs make tau. Each leg takes the share 1/2 + 1/2 sin(theta) sign(tau) (theta:
-its pedal's crank angle from the top, forward positive; the other pedal is half a turn on, so its share is
-1 - weight) of what the preloads leave: a preload P presses along each lower leg, their own torque on the
-wheel is taken off tau, and each share is pushed along the crank's tangent. A foot can only press, and
-only push sideways so far (the cradle, unicycle_model), so a planned force is slid along its crank, which
-changes no torque, until it presses at least PRESS_MIN with |across| <= GRIP along; what a leg cannot
-push at all (the top leg at dead centre, its shank steep) goes to the other leg.
+There is no hub motor: the legs make tau. A preload P presses along each lower leg; the preloads' own
+torque on the wheel is taken off tau, and each leg takes the share 1/2 + 1/2 sin(theta) sign(rest) of the
+rest (theta: its pedal's crank angle from the top, forward positive; the other pedal is half a turn on, so
+its share is 1 - weight), pushed along its crank's tangent. A foot can only press, and only push sideways
+so far (the cradle, unicycle_model), so a planned force is then slid along its crank, which changes no
+torque, to the nearest force that presses at least PRESS_MIN with |across| <= GRIP along; what a leg
+cannot push at all (the top leg near dead centre, its shank steep) goes to the other leg.
 
 The hip and knee torques that put force F on the pedal through a massless leg are the Jacobian transpose:
 for a hinge j with axis a_j at p_j and the foot at p_f, the foot moves by a_j x (p_f - p_j) per radian, so
@@ -77,10 +77,10 @@ class UnicycleController:
         # each sole's force sensor reads (x across, y, z along): keep x and z, left then right
         self.sensors = np.array([model.sensor_adr[model.sensor(f"pedal_force_{s}").id] + k for s in SIDES
                                  for k in (0, 2)]) if drive == "legs" else None
-        self.forces = np.zeros((2, 2))
         self.obs = {"command": plan[0][0]}
         letter, value = plan[0][:2]   # the trace's first sample comes before the first control step
         self.x_desired, self.xdot_desired, self.tau = (value if letter == "x" else math.nan), 0.0, 0.0
+        self.desired_log = [(-math.inf, self.x_desired, self.xdot_desired)]  # (t, x_d, xdot_d) per control tick
         self.events = []
         self.machine = Machine("mode", [State(m, m) for m in MODES], [
             Transition("position", "velocity", lambda o: o["command"] == "v", "user: velocity control"),
@@ -108,6 +108,7 @@ class UnicycleController:
                                 "to": self.machine.current})
         q, v = d.qpos.tolist(), d.qvel.tolist()     # plain floats: Python's arithmetic on them is fast
         self.xdot_desired = self._desired_speed(value, q[self.q["hub_x"]])
+        self.desired_log.append((t, self.x_desired, self.xdot_desired))
         phi, phidot = self.lean(v)
         self.tau = K_PHI * phi + K_PHIDOT * phidot + K_XDOT * (self.xdot_desired - v[self.v["hub_x"]])
         if self.drive == "hub":
@@ -179,20 +180,28 @@ class UnicycleController:
 
     # ---------------------------------------------------------------- the trace
 
-    def pedal_forces(self):
-        """(2, 2): each pedal's contact springs' force on its foot, in the lower leg's frame (across, along).
-
-        The model's force sensor at each sole reads it inside the physics step; a sensor reports the
-        force the child (the massless foot) puts on its parent, so the pedal's push is its negative."""
-        if self.sensors is not None:
-            np.negative(self.data.sensordata[self.sensors], out=self.forces.reshape(4))
-        return self.forces
+    derived_signals = tuple(signal_shapes)
 
     def signals(self):
-        d, q = self.data, self.q
-        return {"sig_x": d.qpos[q["hub_x"]], "sig_xdot": d.qvel[self.v["hub_x"]], "sig_x_desired": self.x_desired,
-                "sig_xdot_desired": self.xdot_desired, "sig_stem_angle": d.qpos[q["stem"]],
-                "sig_pedal_force": self.pedal_forces(), "sig_mode": float(self.machine.index)}
+        return {}
+
+    def derive(self, arrays):
+        """The contract's signals from the recorded state, after the run (cheaper than at every sample).
+
+        The pedal forces are the model's force sensors at the soles: a sensor reports the force the child
+        (the massless foot) puts on its parent, so the pedal's push on the foot is its negative, read in
+        the sole's frame, which is the lower leg's (x across, z along). The desired values hold from one
+        control tick to the next; a sample at a tick comes before that tick's control.
+        """
+        qpos, qvel, t = arrays["qpos"], arrays["qvel"], arrays["t"]
+        ticks = np.array([row[0] for row in self.desired_log])
+        held = np.array([row[1:] for row in self.desired_log])[np.searchsorted(ticks, t, side="left") - 1]
+        forces = np.zeros((len(t), 2, 2))
+        if self.sensors is not None:
+            forces.reshape(len(t), 4)[:] = -arrays["sensordata"][:, self.sensors]
+        return {"sig_x": qpos[:, self.q["hub_x"]], "sig_xdot": qvel[:, self.v["hub_x"]],
+                "sig_x_desired": held[:, 0], "sig_xdot_desired": held[:, 1], "sig_stem_angle": qpos[:, self.q["stem"]],
+                "sig_pedal_force": forces, "sig_mode": arrays["state_mode"].astype(float)}
 
 
 def leg_torques(masses, fx, fz, frames):

@@ -300,8 +300,9 @@ def cmd_set(args):
 
 
 def cmd_frame(args):
-    """For a screenshot of the bake: go to a frame ("peak": the frame of the widest swing) and show the
-    baked objects alone, framed, from the front and a little above (View > Local View)."""
+    """For a screenshot of the bake: go to a frame ("peak": the frame of the widest swing), hide what the
+    bake did not make (the startup cube, camera and light; the eye icon, nothing deleted), and frame the
+    baked objects from the front and a little above (View > Frame Selected), then deselect them."""
     scene = bpy.context.scene
     baked = [ob for ob in scene.objects if any(c.name.startswith("Active Motion") for c in ob.users_collection)]
     frame = args["frame"]
@@ -310,18 +311,18 @@ def cmd_frame(args):
     scene.frame_set(frame)
     area, main, _, space = view3d()
     space.shading.type = args.get("shading", space.shading.type)
-    with bpy.context.temp_override(window=window(), area=area, region=main):
-        if baked:
+    if baked:
+        for ob in scene.objects:
+            if ob not in baked:
+                ob.hide_set(True)
+        with bpy.context.temp_override(window=window(), area=area, region=main):
             bpy.ops.object.select_all(action="DESELECT")
             for ob in baked:
                 ob.select_set(True)
-            bpy.context.view_layer.objects.active = baked[0]
             space.region_3d.view_perspective = "PERSP"
             space.region_3d.view_rotation = Euler((math.radians(78), 0.0, math.radians(20))).to_quaternion()
-            if space.local_view is None:
-                bpy.ops.view3d.localview(frame_selected=True)
-            else:
-                bpy.ops.view3d.view_selected()
+            bpy.ops.view3d.view_selected()
+            bpy.ops.object.select_all(action="DESELECT")
     area.tag_redraw()
     return {"frame": scene.frame_current, "objects": [ob.name for ob in baked]}
 

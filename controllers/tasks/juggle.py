@@ -1,0 +1,170 @@
+"""Juggling (the paper's figures 8 and 9): cascade, shower, fountain, any vanilla siteswap, transitions."""
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from .. import bodies
+from ..errors import InputError
+from ..sim import Scenario
+from . import juggle_ik as ik
+from . import juggle_model
+from . import juggle_patterns as jp
+from .common import check_seconds
+from .juggle_control import FINGER_DEG, JuggleController
+from .juggle_model import SEAT
+from .juggle_plan import flight, throw_velocity
+from .juggle_program import Program, hand_of
+
+CONTROL_DT = 0.01     # re-plan and servo targets at 100 Hz (the notes: every 10 ms is enough)
+FIRST_THROW = 0.3     # s: the right hand's first throw, from rest
+DEFAULT_SECONDS = 60.0
+HOLD_FINGERS = 100.0  # deg: finger and thumb resting on a held ball at the start
+
+
+@dataclass(frozen=True)
+class Settings:
+    seconds: float = None
+    pattern: str = None
+    schedule: str = None
+    dwell: float = None
+    flight: float = None
+    height: float = 1.75
+    mass: float = 75.0
+    seed: int = 0
+
+    def resolved(self):
+        """Validated settings: the pattern (or schedule) checked, `seconds` filled in."""
+        if self.pattern is not None and self.schedule is not None:
+            raise InputError("--schedule", self.schedule, "give --pattern or --schedule, not both")
+        plan = parse_schedule(self.schedule, self.dwell, self.flight) if self.schedule else None
+        pattern = None if plan else (self.pattern if self.pattern is not None else "cascade")
+        if pattern is not None:
+            jp.resolve(pattern, self.dwell, self.flight)
+        if self.seconds is not None:
+            seconds = self.seconds
+        else:
+            seconds = sum(s for _, s in plan) if plan else DEFAULT_SECONDS
+        check_seconds(seconds)
+        bodies.check_human(self.height, self.mass, "body")
+        return Settings(float(seconds), None if pattern is None else str(pattern).strip().lower(),
+                        self.schedule and ",".join(f"{p.name}:{s:g}" for p, s in plan), self.dwell, self.flight,
+                        float(self.height), float(self.mass), int(self.seed))
+
+
+OPTIONS = [
+    ("--pattern", "pattern", str, "cascade, shower, fountain (siteswap 4440) or a vanilla siteswap such as 531"),
+    ("--schedule", "schedule", str, 'patterns with durations in seconds, e.g. "cascade:15,shower:15,fountain:15"'),
+    ("--dwell", "dwell", float, "seconds a ball stays in the hand (default: the pattern's)"),
+    ("--flight", "flight", float, "seconds of flight of the pattern's average throw (Shannon's F)"),
+    ("--height", "height", float, "the juggler's height in metres (default 1.75)"),
+    ("--mass", "mass", float, "the juggler's mass in kg (default 75)"),
+]
+
+
+def parse_schedule(text, dwell=None, flight=None):
+    """[(Pattern, seconds)] from "name:seconds,..."; every pattern with the same number of balls."""
+    allowed = 'patterns with durations, e.g. "cascade:15,shower:15,fountain:15" (cascade, shower, fountain or siteswaps)'
+    out = []
+    for part in str(text).split(","):
+        name, sep, dur = part.strip().partition(":")
+        try:
+            seconds = float(dur)
+        except ValueError:
+            seconds = math.nan
+        if not sep or not name.strip() or not (math.isfinite(seconds) and seconds > 0):
+            raise InputError("--schedule", text, f"{part.strip()!r} is not a pattern with a duration; {allowed}")
+        try:
+            out.append((jp.resolve(name, dwell, flight, option="--schedule"), seconds))
+        except InputError as e:
+            if e.option != "--schedule":
+                raise
+            raise InputError("--schedule", text, f"{name.strip()!r} is not a pattern ({e.allowed})") from None
+    if len({p.balls for p, _ in out}) > 1:
+        raise InputError("--schedule", text, "every pattern in a schedule needs the same number of balls")
+    return out
+
+
+def scenario(settings):
+    s = settings.resolved()
+    plan = parse_schedule(s.schedule, s.dwell, s.flight) if s.schedule else [(jp.resolve(s.pattern, s.dwell, s.flight), s.seconds)]
+    patterns, index = _unique([p for p, _ in plan])
+    n_balls = patterns[0].balls
+    spec, rig, geo = juggle_model.build(bodies.adult(s.height, s.mass), n_balls)
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    program = Program(patterns, current=index[0])
+    ctrl = JuggleController(model, data, geo, program, n_balls, CONTROL_DT)
+    ctrl.schedule = _switch_times(plan, index)
+    start(model, data, ctrl, geo)
+    params = {"seconds": s.seconds, "pattern": s.pattern, "schedule": s.schedule, "dwell": s.dwell,
+              "flight": s.flight, "height": s.height, "mass": s.mass}
+    meta = {"patterns": [p.name for p in patterns],
+            "pattern_timing": [{"name": p.name, "siteswap": "".join(map(str, p.values)), "beat": p.beat,
+                                "dwell": p.dwell, "flight": p.flight} for p in patterns]}
+    return Scenario("juggle", params, spec, model, data, ctrl, CONTROL_DT, s.seconds, s.seed, rig, extra_meta=meta)
+
+
+def _unique(patterns):
+    names, out, index = {}, [], []
+    for p in patterns:
+        if p.name not in names:
+            names[p.name] = len(out)
+            out.append(p)
+        index.append(names[p.name])
+    return out, index
+
+
+def _switch_times(plan, index):
+    t, out = 0.0, []
+    for (_, seconds), i in zip(plan, index):
+        out.append((t, i))
+        t += seconds
+    return out[1:]
+
+
+def start(model, data, ctrl, geo):
+    """Beat 0 at FIRST_THROW: one ball resting in each hand, the others in the air on their way."""
+    held, air = ctrl.program.start(FIRST_THROW)
+    mujoco.mj_resetData(model, data)
+    dt = model.opt.timestep
+    for side in (0, 1):
+        rest = np.array(jp.rest_point(side))
+        data.qpos[ctrl.arm_qpos[side]] = ik.solve(geo, rest, side)[0]
+        beat = 1 - side                    # the right hand throws beat 0, the left beat 1
+        hand = ctrl.hands[side]
+        fingers = model.actuator_trnid[ctrl.fingers_act[side], 0]
+        if beat in held:
+            ball = held[beat]
+            _place(model, data, ctrl, ball, rest + np.array([0, 0, SEAT]), np.zeros(3))
+            ctrl.rec.hold(ball, side)
+            data.qpos[model.jnt_qposadr[fingers]] = np.radians(HOLD_FINGERS)
+            hand.start_holding(beat, ball, rest)
+        else:
+            data.qpos[model.jnt_qposadr[fingers]] = np.radians(FINGER_DEG["open"])
+            hand.start_empty(beat - 2, rest)
+    for ball, thrown, target in air:
+        lift = np.array([0, 0, SEAT])
+        p0 = np.array(jp.release_point(hand_of(thrown.k), thrown.value)) + lift
+        v0 = throw_velocity(p0, np.array(target.catch_point) + lift, target.catch_time - thrown.t, dt)
+        tau = -thrown.t
+        _place(model, data, ctrl, ball, flight(p0, v0, tau, dt), v0 + np.array([0, 0, -9.81]) * tau)
+        ctrl.planned[ball] = (thrown.t, p0, v0)
+        ctrl.released[ball] = thrown.t
+        ctrl.rec.catch_due[ball] = target.catch_time
+    mujoco.mj_forward(model, data)
+    bias = data.qfrc_bias[ctrl.arm_dof]
+    data.act[ctrl.act_adr] = data.qpos[ctrl.arm_qpos.ravel()] + bias / ctrl.kp
+    data.ctrl[:] = 0.0
+    for side in (0, 1):
+        ctrl.fingers(side, ctrl.hands[side].caught)
+    ctrl.hist[:] = data.qpos[ctrl.ball_qpos].reshape(ctrl.nb, 3)
+
+
+def _place(model, data, ctrl, ball, pos, vel):
+    adr = ctrl.ball_qpos[3 * ball]
+    data.qpos[adr:adr + 3] = pos
+    data.qpos[adr + 3:adr + 7] = (1.0, 0.0, 0.0, 0.0)
+    dof = ctrl.ball_dof[3 * ball]
+    data.qvel[dof:dof + 3] = vel

@@ -1,0 +1,189 @@
+"""The juggler's controller: two hands (juggle_hand) on one throw program (juggle_program).
+
+Every control tick (10 ms) it reads the balls, lets each hand's state machine plan, and sets the arm
+servos. The servo arithmetic runs inside MuJoCo: each arm joint's actuator is a PD servo whose set point
+is the actuator's activation, integrated from ctrl, so it ramps to the next tick's target instead of
+stepping. Into that target goes the feed-forward of a simplified forward dynamics: the torque
+M(q) qdd_d + c(q, qd) (mj_mulM on the step's mass matrix, plus qfrc_bias: gravity, Coriolis) and
+kv qd_d, divided by kp, so that kp (act - q) - kv qd = tau_ff + kp (q_d - q) + kv (qd_d - qd).
+Joint targets come from the analytic inverse kinematics, solved once per planned path for all the ticks
+it covers (and 3 ms either side, for the velocity and acceleration). The per-tick Python is a handful of
+array operations; planning happens at state changes and when a catch estimate moves.
+"""
+import mujoco
+import numpy as np
+
+from . import juggle_ik as ik
+from . import juggle_patterns as jp
+from .juggle_events import Recorder
+from .juggle_hand import Hand
+from .juggle_model import ARM_JOINTS, BALL_RADIUS, SEAT, SIDES
+from .juggle_plan import G, ParabolaFit, flight, flight_velocity, throw_velocity, time_to_height
+
+RING = 512            # ticks of planned joint targets kept (5 s)
+DERIV = 0.003         # s either side of a tick for the planned joint velocity and acceleration
+FIT_SAMPLES = 3       # positions in the parabola fit (one per tick)
+FIT_DELAY = 0.015     # s after the release before a position counts as free flight
+FINGER_DEG = {"open": 60.0, "closed": 130.0}   # closed is past the ball, so the grip is the torque cap
+CLEAR = 0.01          # m of clearance collision avoidance keeps between balls
+
+
+class JuggleController:
+    signal_shapes = {"sig_ball_pos": None, "sig_ball_vel": None, "sig_hand_pos": (2, 3), "sig_holder": None,
+                     "sig_pattern": ()}
+    derived_signals = tuple(signal_shapes)
+
+    def __init__(self, model, data, geo, program, n_balls, control_dt):
+        self.model, self.data, self.geo, self.program = model, data, geo, program
+        self.dt, self.nb = control_dt, n_balls
+        self.signal_shapes = dict(self.signal_shapes, sig_ball_pos=(n_balls, 3), sig_ball_vel=(n_balls, 3),
+                                  sig_holder=(n_balls,))
+        self._resolve(model)
+        self.q = np.zeros((2, RING, 5))
+        self.qd, self.qdd = np.zeros_like(self.q), np.zeros_like(self.q)
+        self.filled = [-1, -1]
+        self.hist = np.zeros((FIT_SAMPLES, n_balls, 3))
+        self.fit = ParabolaFit(FIT_SAMPLES, control_dt, model.opt.timestep)
+        self.released = np.full(n_balls, -np.inf)     # when each ball last left a hand
+        self.planned = {}                             # ball: (t, p, v) of its planned flight
+        self.rec = Recorder(n_balls, model, self)
+        self.events = self.rec.events
+        self._qacc = np.zeros(model.nv)
+        self._mq = np.zeros(model.nv)
+        self.schedule = []                            # (t, pattern index) switches asked for
+        self.samples = 0
+        self.hands = [Hand(0, self), Hand(1, self)]
+        self.machines = [h.machine for h in self.hands]
+
+    def _resolve(self, m):
+        names = [[f"{j}_{s}" for j in ARM_JOINTS] for s in SIDES]
+        self.arm_qpos = np.array([[m.jnt_qposadr[m.joint(n).id] for n in row] for row in names])
+        self.arm_dof = np.array([m.jnt_dofadr[m.joint(n).id] for row in names for n in row])
+        self.arm_act = np.array([m.actuator(n).id for row in names for n in row])
+        self.act_adr = np.array([m.actuator_actadr[a] for a in self.arm_act])
+        self.kp = m.actuator_gainprm[self.arm_act, 0].copy()
+        self.kv = -m.actuator_biasprm[self.arm_act, 2].copy()
+        self.fingers_act = [[m.actuator(f"{f}_{s}").id for f in ("finger", "thumb")] for s in SIDES]
+        balls = [m.body(f"ball_{i}").id for i in range(self.nb)]
+        self.ball_body = np.array(balls)
+        self.ball_qpos = np.array([m.jnt_qposadr[m.body_jntadr[b]] + i for b in balls for i in range(3)])
+        self.ball_dof = np.array([m.jnt_dofadr[m.body_jntadr[b]] + i for b in balls for i in range(3)])
+        self.seat = [m.site(f"seat_{s}").id for s in SIDES]
+        self.palm_site = [m.site(f"palm_centre_{s}").id for s in SIDES]
+
+    # ------------------------------------------------------------------ the control tick
+    def control(self, t):
+        d = self.data
+        k = int(round(t / self.dt))
+        pos = d.qpos[self.ball_qpos].reshape(self.nb, 3)
+        self.hist[:-1] = self.hist[1:]
+        self.hist[-1] = pos
+        self.samples += 1
+        while self.schedule and t >= self.schedule[0][0] - 1e-9:
+            self.program.request(self.schedule.pop(0)[1])
+        self.rec.tick(t, pos, d.qvel[self.ball_dof].reshape(self.nb, 3))
+        for hand in self.hands:
+            hand.tick(t, t + self.dt)
+        self._servo(k + 1)
+
+    def _servo(self, k):
+        i = k % RING
+        for h in (0, 1):
+            if self.filled[h] < k:
+                self._hold(h, k)
+        qd = self.qd[:, i].ravel()
+        self._qacc[self.arm_dof] = self.qdd[:, i].ravel()
+        mujoco.mj_mulM(self.model, self.data, self._mq, self._qacc)
+        tau = self._mq[self.arm_dof] + self.data.qfrc_bias[self.arm_dof]
+        target = self.q[:, i].ravel() + (tau + self.kv * qd) / self.kp
+        self.data.ctrl[self.arm_act] = (target - self.data.act[self.act_adr]) / self.dt
+
+    def _hold(self, h, k):
+        last = self.filled[h] % RING
+        for j in range(self.filled[h] + 1, k + 1):
+            self.q[h, j % RING] = self.q[h, last]
+            self.qd[h, j % RING] = self.qdd[h, j % RING] = 0.0
+        self.filled[h] = k
+
+    def plan(self, side, seg, t_from):
+        """Joint targets for every tick `seg` covers from `t_from` on (and one past its end)."""
+        k0 = int(np.ceil(t_from / self.dt - 1e-9))
+        k1 = max(k0, int(np.floor(seg.t1 / self.dt + 1e-9)) + 1)
+        ts = np.arange(k0, k1 + 1) * self.dt
+        pts = seg.poly(np.concatenate([ts - DERIV, ts, ts + DERIV]))
+        q = ik.solve(self.geo, pts, side).reshape(3, len(ts), 5)
+        idx = np.arange(k0, k1 + 1) % RING
+        self.q[side, idx] = q[1]
+        self.qd[side, idx] = (q[2] - q[0]) / (2 * DERIV)
+        self.qdd[side, idx] = (q[2] - 2 * q[1] + q[0]) / DERIV ** 2
+        self.filled[side] = k1
+
+    def fingers(self, side, closed):
+        angle = np.radians(FINGER_DEG["closed" if closed else "open"])
+        self.data.ctrl[self.fingers_act[side]] = angle
+
+    # ------------------------------------------------------------------ estimation and throws
+    def predict(self, ball, slot):
+        """(catch time, ball centre, ball velocity) where the ball comes down to the slot's catch height."""
+        if self.rec.holder[ball] >= 0:
+            return None
+        t = self.rec.now
+        if self.samples >= FIT_SAMPLES and t - (FIT_SAMPLES - 1) * self.dt >= self.released[ball] + FIT_DELAY:
+            p, v = self.fit(self.hist[:, ball])
+            t_ref = t
+        elif ball in self.planned:
+            t_ref, p, v = self.planned[ball]
+        else:
+            return None
+        z = (slot.catch_point[2] if slot.catch_point else jp.Z_CATCH) + SEAT
+        tau = time_to_height(p, v, z, self.model.opt.timestep)
+        if tau is None:
+            return None
+        return t_ref + tau, flight(p, v, tau, self.model.opt.timestep), flight_velocity(v, tau)
+
+    def release_state(self, side, slot, shift):
+        """Palm position, velocity and acceleration at the release of the throw on `slot`."""
+        p = np.array(jp.release_point(side, slot.value)) + np.array([shift, 0.0, 0.0])
+        target = self.program.slot(slot.k + slot.value)
+        lift = np.array([0.0, 0.0, SEAT])
+        v = throw_velocity(p + lift, np.array(target.catch_point) + lift, target.catch_time - slot.t,
+                           self.model.opt.timestep)
+        return p, v, np.zeros(3)
+
+    def avoid(self, side, slot, release):
+        """Collision avoidance: 0, or the x shift (twice the ball radius) that clears a ball in the air."""
+        target = self.program.slot(slot.k + slot.value)
+        span = target.catch_time - slot.t
+        taus = np.linspace(0.0, span, 30)
+        lift = np.array([0.0, 0.0, SEAT])
+        mine = flight(release[0] + lift, release[1], taus, self.model.opt.timestep)
+        for other in range(self.nb):
+            if other == self.hands[side].ball or self.rec.holder[other] >= 0 or other not in self.planned:
+                continue
+            t_ref, p, v = self.planned[other]
+            theirs = flight(p, v, slot.t + taus - t_ref, self.model.opt.timestep)
+            gap = np.linalg.norm(mine - theirs, axis=1)
+            live = slot.t + taus < self.rec.catch_due.get(other, np.inf)
+            if live.any() and gap[live].min() < 2 * BALL_RADIUS + CLEAR:
+                j = int(np.argmin(np.where(live, gap, np.inf)))
+                sign = 1.0 if mine[j, 0] >= theirs[j, 0] else -1.0
+                self.rec.avoided(slot.t, self.hands[side].ball, other)
+                return sign * 2 * BALL_RADIUS
+        return 0.0
+
+    def thrown(self, side, ball, slot, release, t):
+        lift = np.array([0.0, 0.0, SEAT])
+        self.planned[ball] = (t, release[0] + lift, release[1])
+        self.released[ball] = t
+        target = self.program.slot(slot.k + slot.value)
+        self.rec.thrown(t, ball, side, target.catch_time)
+
+    def check_catch(self, side, ball, t, t_catch):
+        return self.rec.check_catch(side, ball, t, t_catch, self.data.site_xpos[self.seat[side]])
+
+    # ------------------------------------------------------------------ trace
+    def signals(self):
+        return {}
+
+    def derive(self, arrays):
+        return self.rec.derive(arrays, self)

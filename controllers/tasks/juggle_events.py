@@ -1,0 +1,109 @@
+"""What the juggler did, as the contract's events and signals: throw, catch, drop, collision, transition.
+
+Who holds each ball follows the hands: a ball is the hand's from the catch (the ball settled in the cup)
+to the throw (the release on the beat). Drops and ball-ball collisions are watched every tick: a free
+ball below the hands is dropped, and a free ball whose velocity changed by more than gravity while far
+from both hands has hit another ball.
+"""
+import numpy as np
+
+from .juggle_model import BALL_RADIUS
+from .juggle_plan import G
+
+DROP_Z = 0.7           # m: a free ball this low has passed every hand
+CATCH_DIST = 0.02      # m from the seat: the ball is in the cup
+MISS_AFTER = 0.08      # s after the planned catch with no ball in the cup: missed
+KICK = 0.2             # m/s of unexplained velocity change in one tick: the ball was hit
+NEAR_HAND = 0.15       # m: closer than this to a palm, a change of velocity is the hand's doing
+
+
+class Recorder:
+    def __init__(self, n_balls, model, ctrl):
+        self.ctrl, self.nb = ctrl, n_balls
+        self.holder = np.full(n_balls, -1)
+        self.events, self.timeline = [], []
+        self.now = 0.0
+        self.catch_due = {}
+        self._dropped, self._hits = set(), {}
+        self._vel = None
+        self._seen_transitions = 0
+        self.avoidances = 0
+
+    def hold(self, ball, hand, t=0.0):
+        self.holder[ball] = hand
+        self.timeline.append((t, ball, hand))
+
+    def tick(self, t, pos, vel):
+        self.now = t
+        free = self.holder < 0
+        for b in np.nonzero(free & (pos[:, 2] < DROP_Z))[0]:
+            if b not in self._dropped:
+                self._dropped.add(b)
+                self._event(t, "drop", ball=int(b))
+        if self._vel is not None:
+            self._collisions(t, pos, vel, free)
+        self._vel = vel.copy()
+        prog = self.ctrl.program
+        while self._seen_transitions < len(prog.transitions):
+            tt, a, b = prog.transitions[self._seen_transitions]
+            self._event(tt, "transition", **{"from": prog.patterns[a].name, "to": prog.patterns[b].name})
+            self._seen_transitions += 1
+
+    def _collisions(self, t, pos, vel, free):
+        kick = np.linalg.norm(vel - self._vel - G * self.ctrl.dt, axis=1)
+        palms = self.ctrl.data.site_xpos[self.ctrl.palm_site]
+        far = np.linalg.norm(pos[:, None] - palms[None], axis=2).min(axis=1) > NEAR_HAND
+        for a in np.nonzero(free & far & (kick > KICK))[0]:
+            gap = np.linalg.norm(pos - pos[a], axis=1)
+            gap[a] = np.inf
+            b = int(np.argmin(gap))
+            pair = (min(a, b), max(a, b))
+            if gap[b] < 2 * BALL_RADIUS + 0.02 and t - self._hits.get(pair, -1.0) > 0.1:
+                self._hits[pair] = t
+                self._event(t, "collision", balls=[int(pair[0]), int(pair[1])])
+
+    def thrown(self, t, ball, hand, catch_time):
+        self.holder[ball] = -1
+        self.timeline.append((t, ball, -1))
+        self.catch_due[ball] = catch_time
+        self._event(t, "throw", ball=int(ball), hand=int(hand))
+
+    def check_catch(self, side, ball, t, t_catch, seat):
+        if np.linalg.norm(self.ctrl.hist[-1, ball] - seat) < CATCH_DIST:
+            self.holder[ball] = side
+            self.timeline.append((t, ball, side))
+            self._event(t, "catch", ball=int(ball), hand=int(side))
+            return "caught"
+        return "missed" if t > t_catch + MISS_AFTER else "waiting"
+
+    def avoided(self, t, ball, other):
+        self.avoidances += 1
+        self._event(t, "avoid", ball=int(ball), near=int(other))
+
+    def _event(self, t, kind, **fields):
+        self.events.append({"t": round(float(t), 6), "kind": kind, **fields})
+
+    # ------------------------------------------------------------------ signals after the run
+    def derive(self, arrays, ctrl):
+        m, t = ctrl.model, arrays["t"]
+        n = len(t)
+        holder = np.full((n, self.nb), -1.0)
+        for te, ball, h in self.timeline:
+            holder[t >= te - 1e-9, ball] = h
+        pattern = np.zeros(n)
+        for te, _, b in ctrl.program.transitions:
+            pattern[t >= te - 1e-9] = b
+        hands = []
+        for site in ctrl.palm_site:
+            body = m.site_bodyid[site]
+            hands.append(arrays["xpos"][:, body] + _rotate(arrays["xquat"][:, body], m.site_pos[site]))
+        return {"sig_ball_pos": arrays["xpos"][:, ctrl.ball_body],
+                "sig_ball_vel": arrays["qvel"][:, ctrl.ball_dof].reshape(n, self.nb, 3),
+                "sig_hand_pos": np.stack(hands, axis=1), "sig_holder": holder, "sig_pattern": pattern}
+
+
+def _rotate(q, v):
+    """Vector v (3,) turned by unit quaternions q (N, 4) (w, x, y, z)."""
+    w, u = q[:, :1], q[:, 1:]
+    c = np.cross(u, v)
+    return v + 2 * w * c + 2 * np.cross(u, c)

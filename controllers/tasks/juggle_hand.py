@@ -1,0 +1,199 @@
+"""One hand's controller: the paper's four states, each planning a quintic path for the palm.
+
+- meet: the hand rises to the falling ball and meets it at the catch height with the ball's velocity
+  and gravity's acceleration, so the ball settles into the cup instead of bouncing. The catch is
+  re-planned every control tick from the ball's fitted parabola until `STOP_REPLAN` before it.
+- decelerate and accelerate (ball in hand): one quintic from the catch to the release, which reverses
+  the ball's fall and delivers the throw's velocity at the release point on the beat; it is split where
+  its vertical velocity changes sign. Entering accelerate, collision avoidance checks the throw.
+- follow: the finger and thumb open at the release and the hand follows the ball for 0.05 s in x and y
+  while it slows in z, so nothing touches the departing ball.
+Phase correction is in the dwell: whenever the ball is caught, the carry ends on the beat's own time,
+so a late catch shortens the dwell and an early one lengthens it.
+"""
+import numpy as np
+
+from ..fsm import Machine, State, Transition
+from . import juggle_patterns as jp
+from .juggle_model import SEAT, SIDES
+from .juggle_plan import G, Quintic
+
+STATES = ("meet", "decelerate", "accelerate", "follow")
+FOLLOW = 0.05         # s the hand follows the released ball (the paper's 0.05 s)
+OPEN_LEAD = 0.015     # s before release the fingers start to open (they take ~15 ms; the notes: +-30 ms)
+CLOSE_LEAD = 0.01     # s before the catch the fingers start to close over the arriving ball
+STOP_REPLAN = 0.055   # s before the catch the meet stops re-planning (the notes: 50-60 ms)
+REPLAN_TOL = (5e-4, 1e-3)   # s, m: a new estimate closer than this keeps the plan
+REST_MOVE = 0.25      # s to carry a held ball to its rest point
+REST_ACCEL = 0.22     # s to throw from rest
+LONG_DWELL = 1.6      # x the pattern's dwell: a longer hold rests the ball in between
+Z_UP = np.array([0.0, 0.0, SEAT])
+
+
+class Hand:
+    def __init__(self, side, ctrl):
+        self.side, self.ctrl, self.program = side, ctrl, ctrl.program
+        self.obs = {"t": 0.0}
+        self.machine = self._machine()
+        self.seg = None
+        self.k = None            # the beat the hand works toward
+        self.ball = None         # the ball in hand or on its way
+        self.value = None        # the throw it will make on beat k
+        self.t_catch = self.t_split = self.t_release = self.t_end = np.inf
+        self.target = None       # (t, palm position, velocity) of the planned catch
+        self.caught = self.throwing = False
+        self.t_decide = np.inf
+        self.release = None      # (position, velocity, acceleration) of the palm at the release
+
+    def _machine(self):
+        ts = [Transition("meet", "decelerate", lambda ob: ob["t"] >= self.t_catch, "meets the ball"),
+              Transition("decelerate", "accelerate", lambda ob: ob["t"] >= self.t_split, "the ball stops falling"),
+              Transition("accelerate", "follow", lambda ob: ob["t"] >= self.t_release, "release"),
+              Transition("follow", "meet", lambda ob: ob["t"] >= self.t_end, "the ball is away")]
+        return Machine(f"hand_{SIDES[self.side]}", [State(s) for s in STATES], ts, initial="meet")
+
+    # ------------------------------------------------------------------ start
+    def start_holding(self, k, ball, palm):
+        """At rest at `palm` (the rest point) with `ball` in the cup, to throw it on beat k."""
+        self.k, self.ball, self.caught = k, ball, True
+        self.seg = Quintic(0.0, 0.0, palm, np.zeros(3), np.zeros(3), palm, np.zeros(3), np.zeros(3))
+        self.machine.force("decelerate", 0.0)
+        self.ctrl.fingers(self.side, True)
+        self._decide(0.0)
+
+    def start_empty(self, after, palm):
+        self.seg = Quintic(0.0, 0.0, palm, np.zeros(3), np.zeros(3), palm, np.zeros(3), np.zeros(3))
+        self.machine.force("meet", 0.0)
+        self._enter_meet(0.0, after)
+
+    # ------------------------------------------------------------------ every tick
+    def tick(self, t, t_next):
+        self.obs["t"] = t_next
+        state = self.machine.step(self.obs, t)
+        if state is not None:
+            getattr(self, f"_enter_{state.name}")(t)
+        cur = self.machine.current
+        if cur == "meet":
+            self._track(t, t_next)
+            if t_next + CLOSE_LEAD >= self.t_catch:
+                self.ctrl.fingers(self.side, True)
+        elif cur == "decelerate":
+            self._confirm(t)
+            if not self.throwing and t_next >= self.t_decide:
+                self._decide(t)
+        elif cur == "accelerate" and t_next + OPEN_LEAD >= self.t_release:
+            self.ctrl.fingers(self.side, False)
+
+    # ------------------------------------------------------------------ meet
+    def _enter_meet(self, t, after=None):
+        after = self.k if after is None else after
+        self.k, self.ball, self.caught, self.target = after + 2, None, False, None
+        self.throwing = False
+        self.ctrl.fingers(self.side, False)
+        self.t_catch = np.inf
+        self._track(t, max(self.seg.t1, t + self.ctrl.dt), force=True)
+
+    def _track(self, t, t_from, force=False):
+        """Aim at the ball for beat k: its fitted flight, its planned flight, or the beat's nominal catch."""
+        prog = self.program
+        while not prog.will_land(self.k):
+            self.k += 2
+        slot = prog.slot(self.k)
+        if slot.ball is not None and slot.catch_time is None:
+            return     # held from an earlier beat: never the case after a throw
+        self.ball = slot.ball
+        est = self.ctrl.predict(self.ball, slot) if self.ball is not None else None
+        if est is None:
+            t_c = slot.catch_time if slot.catch_time is not None else slot.t - prog.patterns[prog.current].dwell
+            point = np.array(slot.catch_point or jp.catch_point(self.side, 3))
+            target = (t_c, point, np.array([0.0, 0.0, -2.5]))
+        else:
+            t_c, ball_p, ball_v = est
+            target = (t_c, ball_p - Z_UP, ball_v)
+        if not force and self.target is not None:
+            if t_from > self.target[0] - STOP_REPLAN:
+                return
+            if abs(target[0] - self.target[0]) < REPLAN_TOL[0] and \
+                    np.abs(target[1] - self.target[1]).max() < REPLAN_TOL[1]:
+                return
+        self.target = target
+        self.t_catch = target[0]
+        p0, v0, a0 = self.seg.state(t_from)
+        self.seg = Quintic(t_from, target[0], p0, v0, a0, target[1], target[2], G)
+        self.ctrl.plan(self.side, self.seg, t_from)
+
+    # ------------------------------------------------------------------ decelerate
+    def _enter_decelerate(self, t):
+        self.caught = False
+        self._decide(t, from_catch=True)
+
+    def _confirm(self, t):
+        """Log the catch once the ball sits in the cup; a ball that never arrives is given up."""
+        if self.caught or self.ball is None:
+            return
+        verdict = self.ctrl.check_catch(self.side, self.ball, t, self.t_catch)
+        if verdict == "caught":
+            self.caught = True
+        elif verdict == "missed":
+            self.program.lose(self.ball)
+            self.machine.force("meet", t)
+            self._enter_meet(t)
+
+    def _decide(self, t, from_catch=False):
+        """Commit the throw on beat k: a hold (2) rests the ball; a throw plans the carry to the release."""
+        t0 = self.t_catch if from_catch else t
+        value = self.program.commit(self.k, t)
+        slot = self.program.slot(self.k)
+        self.value, self.throwing, self.t_split = value, value not in (0, 2), np.inf
+        if not self.throwing:
+            self._rest(t0)
+            self.k += 2
+            self.t_decide = self.program.slot(self.k).t - REST_ACCEL
+            return
+        self.release = self.ctrl.release_state(self.side, slot, 0.0)
+        self.t_release = slot.t
+        if slot.t - t0 > LONG_DWELL * self.program.patterns[slot.pattern].dwell + REST_ACCEL:
+            self._rest(t0)
+            self.t_split = slot.t - REST_ACCEL
+            return
+        p0, v0, a0 = self.seg.state(t0)
+        self.seg = Quintic(t0, slot.t, p0, v0, a0, *self.release)
+        self.t_split = _split(self.seg, t0)
+        self.ctrl.plan(self.side, self.seg, t0)
+
+    def _rest(self, t0):
+        """Carry the ball to the rest point and hold it there (unless it is there already)."""
+        rest = np.array(jp.rest_point(self.side))
+        p0, v0, a0 = self.seg.state(t0)
+        if np.abs(p0 - rest).max() < 1e-6 and not v0.any():
+            return
+        self.seg = Quintic(t0, t0 + REST_MOVE, p0, v0, a0, rest, np.zeros(3), np.zeros(3))
+        self.ctrl.plan(self.side, self.seg, t0)
+
+    # ------------------------------------------------------------------ accelerate, follow
+    def _enter_accelerate(self, t):
+        slot = self.program.slot(self.k)
+        shift = self.ctrl.avoid(self.side, slot, self.release)
+        if shift:
+            self.release = self.ctrl.release_state(self.side, slot, shift=shift)
+        p0, v0, a0 = self.seg.state(self.t_split)
+        self.seg = Quintic(self.t_split, self.t_release, p0, v0, a0, *self.release)
+        self.ctrl.plan(self.side, self.seg, self.t_split)
+
+    def _enter_follow(self, t):
+        p, v, _ = self.release
+        self.ctrl.thrown(self.side, self.ball, self.program.slot(self.k), self.release, self.t_release)
+        end = p + np.array([v[0], v[1], 0.5 * v[2]]) * FOLLOW
+        self.seg = Quintic(self.t_release, self.t_release + FOLLOW, p, v, self.release[2], end,
+                           np.array([v[0], v[1], 0.0]), np.zeros(3))
+        self.t_end = self.t_release + FOLLOW
+        self.ctrl.plan(self.side, self.seg, self.t_release)
+        self.t_release = np.inf
+
+
+def _split(q, t0):
+    """Where the carry's vertical velocity turns from down to up (the end of decelerate)."""
+    ts = np.linspace(t0, q.t1, 24)
+    vz = q.at(ts, 1)[:, 2]
+    up = np.nonzero(vz > 0)[0]
+    return float(ts[up[0]]) if len(up) else float(q.t1)

@@ -9,7 +9,7 @@ from .rig import use_nodes
 
 #: task: (the point looked at, camera distance along -y, camera height)
 FRAMING = {"swing": ((0.0, 0.0, 1.35), 7.5, 1.6), "seesaw": ((0.0, 0.0, 0.7), 7.0, 1.4),
-           "juggle": ((0.0, 0.0, 1.3), 4.5, 1.5), "unicycle": ((1.5, 0.0, 0.9), 8.0, 1.2)}
+           "juggle": ((0.0, 0.0, 1.3), 4.5, 1.5), "unicycle": ((2.5, 0.0, 0.9), 9.5, 1.3)}
 
 
 def ensure(scene, task):

@@ -6,7 +6,7 @@ py=.venv/bin/python
 mkdir -p out
 tasks=$($py -c 'from active_motion.controllers.tasks import available; print(" ".join(available()))')
 declare -A args=([swing]="" [seesaw]="--extension 0.5" [unicycle]="--target-x 5" [juggle]="--pattern cascade")
-declare -A frame=([swing]=420 [seesaw]=300 [unicycle]=200 [juggle]=300)
+declare -A frame=([swing]=420 [seesaw]=300 [unicycle]=100 [juggle]=300)
 for task in $tasks; do
   echo "== $task"
   # shellcheck disable=SC2086

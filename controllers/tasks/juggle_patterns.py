@@ -24,11 +24,12 @@ from ..errors import InputError
 from . import siteswap
 
 NAMED = {"cascade": "3", "shower": "51", "fountain": "4440"}
-#: name: (beat s, dwell s). Cascade: Juggling Lab's 3-ball rate is 2.9 throws/s and dwell ratio 0.65; a
-#: little shorter dwell here (0.55) keeps the hand's scoop inside the arm's reach. The shower is faster
-#: so its 5s stay about 1 m high; the fountain's 4s rise 0.6 m.
-TIMING = {"cascade": (0.30, 0.33), "shower": (0.22, 0.18), "fountain": (0.25, 0.30)}
-DEFAULT_TIMING = (0.28, 0.30)
+#: name: (beat s, dwell s). The hand reverses the ball's g F of velocity within the dwell, scooping about
+#: g F D / 8 deep; Juggling Lab's cascade (F 0.59 s, D 0.45 s) would scoop 32 cm, past the arm's reach
+#: at that height, so the dwell ratio here is 0.5 (a 17 cm scoop) at 3.7 throws/s. The shower is faster
+#: so its 5s stay about 1 m high; the fountain's 4s rise 0.5 m.
+TIMING = {"cascade": (0.27, 0.27), "shower": (0.22, 0.18), "fountain": (0.23, 0.26)}
+DEFAULT_TIMING = (0.26, 0.26)
 MIN_PASS = 0.12       # s: the shortest 1-throw, long enough for the catching hand to meet it
 MIN_DWELL = 0.08      # s: the hand needs this long to stop a ball and throw it again
 MIN_VACANT = 0.12     # s: the empty hand needs the 0.05 s follow and a short meet
@@ -37,16 +38,16 @@ DWELL_RANGE = (0.05, 1.0)
 FLIGHT_RANGE = (0.15, 2.0)
 
 #: lateral offsets from the midline (m, outward positive) and heights (m) by kind of throw
-X_HANDS = 0.36        # in front of the shoulders, forearms about level
-Z_RELEASE = 1.12
-Z_CATCH = 1.16
+X_HANDS = 0.34        # in front of the shoulders, forearms a little above level
+Z_RELEASE = 1.16
+Z_CATCH = 1.20
 GEOMETRY = {
     "cross": {"release": 0.08, "catch": 0.28},
     "self": {"release": 0.10, "catch": 0.30},
     "pass": {"release": 0.10, "catch": 0.12},
 }
-Z_PASS_CATCH = 1.10   # a pass is caught low, under the high throws
-REST = (0.32, 0.18, 1.02)   # where a hand holding a ball (2) waits: x, lateral, z
+Z_PASS_CATCH = 1.14   # a pass is caught low, under the high throws
+REST = (0.30, 0.18, 1.08)   # where a hand holding a ball (2) waits: x, lateral, z
 
 
 @dataclass(frozen=True)

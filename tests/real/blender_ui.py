@@ -134,6 +134,12 @@ class Screen:
         sx, sy = self.to_x(x, y)
         subprocess.run(["xdotool", "mousemove", str(sx), str(sy), "click", "1"], check=True)
 
+    def wheel(self, x, y, down=True, clicks=1):
+        """Mouse wheel over (x, y): X buttons 5 (down) and 4 (up)."""
+        sx, sy = self.to_x(x, y)
+        subprocess.run(["xdotool", "mousemove", str(sx), str(sy), "click", "--repeat", str(clicks),
+                        "--delay", "30", "5" if down else "4"], check=True)
+
     def key(self, keys, x, y):
         """Keys go to the window under the pointer (there is no window manager to give focus)."""
         sx, sy = self.to_x(x, y)
@@ -154,6 +160,19 @@ class Screen:
         """X screen box (x, y, width, height) of a region given in Blender window coordinates."""
         sx, sy = self.to_x(r["x"], r["y"] + r["height"])
         return (max(0, sx - pad), max(0, sy - pad), r["width"] + 2 * pad, r["height"] + 2 * pad)
+
+
+def stack(parts, path):
+    """Paste screenshots [(png, y_offset)] of one scrolled region into one tall image at `path`."""
+    height = max(off + int(subprocess.run(["identify", "-format", "%h", png], capture_output=True, text=True,
+                                          check=True).stdout) for png, off in parts)
+    width = subprocess.run(["identify", "-format", "%w", parts[0][0]], capture_output=True, text=True,
+                           check=True).stdout
+    cmd = ["convert", "-size", f"{width}x{height}", "xc:black"]
+    for png, off in parts:
+        cmd += [png, "-geometry", f"+0+{off}", "-composite"]
+    subprocess.run(cmd + [path], check=True)
+    return path
 
 
 def mean_abs_diff(a, b):

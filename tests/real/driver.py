@@ -28,7 +28,7 @@ from mathutils import Euler
 
 ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 IO = ARGS[ARGS.index("--io") + 1] if "--io" in ARGS else "/work/out/real/ui/io"
-POLL_S = 0.02
+POLL_S = 0.01
 
 
 def write_json(path, data):
@@ -373,6 +373,15 @@ def cmd_quit(args):
     """File > Quit, right after this reply is written (no confirmation: the pilot has checked what it needs)."""
     bpy.app.timers.register(lambda: bpy.ops.wm.quit_blender() and None, first_interval=0.2)
     return {"quitting": True, "is_dirty": bpy.data.is_dirty}
+
+
+def cmd_sidebar_view(args):
+    """The sidebar's scroll position: the view's y at the region's top and bottom edges (0 at the top of the
+    panels, negative below: scrolling down makes both smaller)."""
+    _, _, ui, _ = view3d()
+    top = ui.view2d.region_to_view(0, ui.height - 1)[1]
+    bottom = ui.view2d.region_to_view(0, 0)[1]
+    return {"top": top, "bottom": bottom, "height": ui.height}
 
 
 def cmd_redraw(args):

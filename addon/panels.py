@@ -63,4 +63,18 @@ class ACTIVE_MOTION_PT_unicycle(TaskPanel, bpy.types.Panel):
         return self.BY_MODE.get(name, settings.mode) == settings.mode
 
 
-CLASSES = [ACTIVE_MOTION_PT_main, ACTIVE_MOTION_PT_swing, ACTIVE_MOTION_PT_seesaw, ACTIVE_MOTION_PT_unicycle]
+class ACTIVE_MOTION_PT_juggle(TaskPanel, bpy.types.Panel):
+    bl_label = "Juggle"
+    bl_idname = "ACTIVE_MOTION_PT_juggle"
+    task = "juggle"
+    fields = ("mode", "pattern", "schedule", "use_dwell", "dwell", "use_flight", "flight", "seconds", "fps",
+              "height", "mass", "seed")
+
+    def shown(self, settings, name):
+        if name in ("pattern", "schedule"):
+            return (name == "pattern") == (settings.mode == "PATTERN")
+        return {"dwell": settings.use_dwell, "flight": settings.use_flight}.get(name, True)
+
+
+CLASSES = [ACTIVE_MOTION_PT_main, ACTIVE_MOTION_PT_swing, ACTIVE_MOTION_PT_seesaw, ACTIVE_MOTION_PT_juggle,
+           ACTIVE_MOTION_PT_unicycle]

@@ -96,10 +96,43 @@ class UnicycleSettings(CommonSettings, bpy.types.PropertyGroup):
         return out
 
 
+class JuggleSettings(CommonSettings, bpy.types.PropertyGroup):
+    seconds: FloatProperty(name="Seconds", description="Clip length in simulated seconds (0 < S <= 3600)",
+                           default=30.0, min=0.0, soft_min=1.0, max=3600.0)
+    mode: EnumProperty(name="Mode", default="PATTERN", items=[
+        ("PATTERN", "Pattern", "Juggle one pattern"),
+        ("SCHEDULE", "Schedule", "Change patterns over time")])
+    pattern: StringProperty(name="Pattern", default="cascade",
+                            description="cascade, shower, fountain, or a vanilla siteswap such as 531 or 441")
+    schedule: StringProperty(name="Schedule", default="cascade:15,shower:15,fountain:15,cascade:15",
+                             description='Patterns with durations in seconds, e.g. "cascade:15,shower:15"')
+    use_dwell: BoolProperty(name="Set Dwell", description="Set the dwell time instead of the pattern's own")
+    dwell: FloatProperty(name="Dwell", description="Seconds a ball stays in the hand", default=0.45,
+                         min=0.0, soft_max=1.0, unit="TIME_ABSOLUTE")
+    use_flight: BoolProperty(name="Set Flight", description="Set the flight time instead of the pattern's own")
+    flight: FloatProperty(name="Flight", description="Seconds of flight of the pattern's average throw",
+                          default=0.6, min=0.0, soft_max=2.0, unit="TIME_ABSOLUTE")
+    height: FloatProperty(name="Juggler Height", description="The juggler's height in metres", default=1.75,
+                          soft_min=0.9, soft_max=2.2, unit="LENGTH")
+    mass: FloatProperty(name="Juggler Mass", description="The juggler's mass in kg", default=75.0,
+                        soft_min=12.0, soft_max=160.0)
+
+    def core_fields(self):
+        out = {"seconds": self.seconds, "height": self.height, "mass": self.mass, "seed": self.seed}
+        out["pattern" if self.mode == "PATTERN" else "schedule"] = (
+            self.pattern if self.mode == "PATTERN" else self.schedule)
+        if self.use_dwell:
+            out["dwell"] = self.dwell
+        if self.use_flight:
+            out["flight"] = self.flight
+        return out
+
+
 class ActiveMotionSettings(bpy.types.PropertyGroup):
     swing: PointerProperty(type=SwingSettings)
     seesaw: PointerProperty(type=SeesawSettings)
     unicycle: PointerProperty(type=UnicycleSettings)
+    juggle: PointerProperty(type=JuggleSettings)
 
 
 def register_scene():
@@ -110,5 +143,4 @@ def unregister_scene():
     del bpy.types.Scene.active_motion
 
 
-CLASSES = [SwingSettings, SeesawSettings, UnicycleSettings, ActiveMotionSettings]
-TASKS = ("swing", "seesaw", "unicycle")
+CLASSES = [SwingSettings, SeesawSettings, UnicycleSettings, JuggleSettings, ActiveMotionSettings]

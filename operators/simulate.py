@@ -156,4 +156,12 @@ class ACTIVE_MOTION_OT_simulate_unicycle(SimulateTask, bpy.types.Operator):
     task = "unicycle"
 
 
-CLASSES = [ACTIVE_MOTION_OT_simulate_swing, ACTIVE_MOTION_OT_simulate_seesaw, ACTIVE_MOTION_OT_simulate_unicycle]
+class ACTIVE_MOTION_OT_simulate_juggle(SimulateTask, bpy.types.Operator):
+    """Simulate the juggler catching and throwing the balls and bake it into keyframed actions"""
+    bl_idname = "active_motion.simulate_juggle"
+    bl_label = "Simulate Juggle"
+    task = "juggle"
+
+
+CLASSES = [ACTIVE_MOTION_OT_simulate_swing, ACTIVE_MOTION_OT_simulate_seesaw, ACTIVE_MOTION_OT_simulate_juggle,
+           ACTIVE_MOTION_OT_simulate_unicycle]

@@ -130,20 +130,20 @@ def start(model, data, ctrl, geo):
     mujoco.mj_resetData(model, data)
     dt = model.opt.timestep
     for side in (0, 1):
-        rest = np.array(jp.rest_point(side))
-        data.qpos[ctrl.arm_qpos[side]] = ik.solve(geo, rest, side)[0]
         beat = 1 - side                    # the right hand throws beat 0, the left beat 1
         hand = ctrl.hands[side]
         fingers = model.actuator_trnid[ctrl.fingers_act[side], 0]
         if beat in held:
             ball = held[beat]
-            _place(model, data, ctrl, ball, rest + np.array([0, 0, SEAT]), np.zeros(3))
             ctrl.rec.hold(ball, side)
+            palm = hand.start_holding(beat, ball)
+            _place(model, data, ctrl, ball, palm + np.array([0, 0, SEAT]), np.zeros(3))
             data.qpos[model.jnt_qposadr[fingers]] = np.radians(HOLD_FINGERS)
-            hand.start_holding(beat, ball, rest)
         else:
+            palm = np.array(jp.rest_point(side))
             data.qpos[model.jnt_qposadr[fingers]] = np.radians(FINGER_DEG["open"])
-            hand.start_empty(beat - 2, rest)
+            hand.start_empty(beat - 2, palm)
+        data.qpos[ctrl.arm_qpos[side]] = ik.solve(geo, palm, side)[0]
     for ball, thrown, target in air:
         lift = np.array([0, 0, SEAT])
         p0 = np.array(jp.release_point(hand_of(thrown.k), thrown.value)) + lift

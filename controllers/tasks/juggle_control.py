@@ -17,15 +17,18 @@ from . import juggle_ik as ik
 from . import juggle_patterns as jp
 from .juggle_events import Recorder
 from .juggle_hand import Hand
-from .juggle_model import ARM_JOINTS, BALL_RADIUS, SEAT, SIDES
-from .juggle_plan import G, ParabolaFit, flight, flight_velocity, throw_velocity, time_to_height
+from .juggle_model import ARM_JOINTS, BALL_MASS, BALL_RADIUS, SEAT, SIDES
+from .juggle_plan import G, ParabolaFit, descent_time, flight, flight_point, flight_speed, throw_velocity
 
 RING = 512            # ticks of planned joint targets kept (5 s)
 DERIV = 0.003         # s either side of a tick for the planned joint velocity and acceleration
 FIT_SAMPLES = 3       # positions in the parabola fit (one per tick)
 FIT_DELAY = 0.015     # s after the release before a position counts as free flight
-FINGER_DEG = {"open": 60.0, "closed": 130.0}   # closed is past the ball, so the grip is the torque cap
+#: open: a wall around the cup; closed: past where it meets a seated ball (~105), so the grip is the cap
+FINGER_DEG = {"open": 45.0, "closed": 125.0}
 CLEAR = 0.01          # m of clearance collision avoidance keeps between balls
+#: m below and above the catch height where the hand may meet a ball early or late, to catch it on time
+CATCH_BAND = (-0.08, 0.10)
 
 
 class JuggleController:
@@ -36,15 +39,18 @@ class JuggleController:
     def __init__(self, model, data, geo, program, n_balls, control_dt):
         self.model, self.data, self.geo, self.program = model, data, geo, program
         self.dt, self.nb = control_dt, n_balls
+        self.step_dt = model.opt.timestep
         self.signal_shapes = dict(self.signal_shapes, sig_ball_pos=(n_balls, 3), sig_ball_vel=(n_balls, 3),
                                   sig_holder=(n_balls,))
         self._resolve(model)
-        self.q = np.zeros((2, RING, 5))
-        self.qd, self.qdd = np.zeros_like(self.q), np.zeros_like(self.q)
+        # planned joint targets per tick, both arms side by side (left 0:5, right 5:10)
+        self.q, self.qd, self.qdd = (np.zeros((RING, 10)) for _ in range(3))
+        self.cart_acc = np.zeros((RING, 2, 3))       # planned palm acceleration per tick
+        self._jac = np.zeros((3, model.nv))
         self.filled = [-1, -1]
         self.hist = np.zeros((FIT_SAMPLES, n_balls, 3))
-        self.fit = ParabolaFit(FIT_SAMPLES, control_dt, model.opt.timestep)
-        self.released = np.full(n_balls, -np.inf)     # when each ball last left a hand
+        self.fit = ParabolaFit(FIT_SAMPLES, control_dt, self.step_dt)
+        self.released = [-np.inf] * n_balls           # when each ball last left a hand
         self.planned = {}                             # ball: (t, p, v) of its planned flight
         self.rec = Recorder(n_balls, model, self)
         self.events = self.rec.events
@@ -56,12 +62,17 @@ class JuggleController:
         self.machines = [h.machine for h in self.hands]
 
     def _resolve(self, m):
+        """Addresses by name, once: arm joints and actuators, fingers, balls, sites."""
         names = [[f"{j}_{s}" for j in ARM_JOINTS] for s in SIDES]
         self.arm_qpos = np.array([[m.jnt_qposadr[m.joint(n).id] for n in row] for row in names])
         self.arm_dof = np.array([m.jnt_dofadr[m.joint(n).id] for row in names for n in row])
+        self.dof_slices = [slice(int(self.arm_dof[5 * h]), int(self.arm_dof[5 * h]) + 5) for h in (0, 1)]
+        assert all(np.array_equal(np.arange(sl.start, sl.stop), self.arm_dof[5 * h:5 * h + 5])
+                   for h, sl in enumerate(self.dof_slices))
         self.arm_act = np.array([m.actuator(n).id for row in names for n in row])
         self.act_adr = np.array([m.actuator_actadr[a] for a in self.arm_act])
         self.kp = m.actuator_gainprm[self.arm_act, 0].copy()
+        self.inv_kp = 1.0 / self.kp
         self.kv = -m.actuator_biasprm[self.arm_act, 2].copy()
         self.fingers_act = [[m.actuator(f"{f}_{s}").id for f in ("finger", "thumb")] for s in SIDES]
         balls = [m.body(f"ball_{i}").id for i in range(self.nb)]
@@ -74,36 +85,55 @@ class JuggleController:
     # ------------------------------------------------------------------ the control tick
     def control(self, t):
         d = self.data
-        k = int(round(t / self.dt))
         pos = d.qpos[self.ball_qpos].reshape(self.nb, 3)
         self.hist[:-1] = self.hist[1:]
         self.hist[-1] = pos
         self.samples += 1
-        while self.schedule and t >= self.schedule[0][0] - 1e-9:
+        if self.schedule and t >= self.schedule[0][0] - 1e-9:
             self.program.request(self.schedule.pop(0)[1])
         self.rec.tick(t, pos, d.qvel[self.ball_dof].reshape(self.nb, 3))
-        for hand in self.hands:
-            hand.tick(t, t + self.dt)
-        self._servo(k + 1)
+        t_next = t + self.dt
+        self.hands[0].tick(t, t_next)
+        self.hands[1].tick(t, t_next)
+        self._servo(int(t / self.dt + 0.5) + 1)
 
     def _servo(self, k):
+        """Set the arm servos to ramp to tick k's targets, feed-forward included (see the module doc)."""
+        if self.filled[0] < k or self.filled[1] < k:
+            self._hold(k)
         i = k % RING
+        d, qacc, qdd = self.data, self._qacc, self.qdd[i]
+        qacc[self.dof_slices[0]] = qdd[:5]
+        qacc[self.dof_slices[1]] = qdd[5:]
+        mujoco.mj_mulM(self.model, d, self._mq, qacc)
+        target = self._mq[self.arm_dof]
+        target += d.qfrc_bias[self.arm_dof]
         for h in (0, 1):
-            if self.filled[h] < k:
-                self._hold(h, k)
-        qd = self.qd[:, i].ravel()
-        self._qacc[self.arm_dof] = self.qdd[:, i].ravel()
-        mujoco.mj_mulM(self.model, self.data, self._mq, self._qacc)
-        tau = self._mq[self.arm_dof] + self.data.qfrc_bias[self.arm_dof]
-        target = self.q[:, i].ravel() + (tau + self.kv * qd) / self.kp
-        self.data.ctrl[self.arm_act] = (target - self.data.act[self.act_adr]) / self.dt
+            ball = self.hands[h].ball
+            if ball is not None and self.rec.holder[ball] == h:
+                target[5 * h:5 * h + 5] += self._ball_load(h, i)
+        target += self.kv * self.qd[i]
+        target *= self.inv_kp
+        target += self.q[i]
+        target -= d.act[self.act_adr]
+        d.ctrl[self.arm_act] = target / self.dt
 
-    def _hold(self, h, k):
-        last = self.filled[h] % RING
-        for j in range(self.filled[h] + 1, k + 1):
-            self.q[h, j % RING] = self.q[h, last]
-            self.qd[h, j % RING] = self.qdd[h, j % RING] = 0.0
-        self.filled[h] = k
+    def _ball_load(self, h, i):
+        """Joint torques that carry a held ball's weight and inertia: J_seat^T m (a_d - g)."""
+        mujoco.mj_jacSite(self.model, self.data, self._jac, None, self.seat[h])
+        force = BALL_MASS * (self.cart_acc[i, h] - G)
+        return force @ self._jac[:, self.dof_slices[h]]
+
+    def _hold(self, k):
+        """Past the end of a plan that ends at rest: hold its last target."""
+        for h in (0, 1):
+            cols = slice(5 * h, 5 * h + 5)
+            last = self.filled[h] % RING
+            for j in range(self.filled[h] + 1, k + 1):
+                self.q[j % RING, cols] = self.q[last, cols]
+                self.qd[j % RING, cols] = self.qdd[j % RING, cols] = 0.0
+                self.cart_acc[j % RING, h] = 0.0
+            self.filled[h] = max(self.filled[h], k)
 
     def plan(self, side, seg, t_from):
         """Joint targets for every tick `seg` covers from `t_from` on (and one past its end)."""
@@ -113,9 +143,12 @@ class JuggleController:
         pts = seg.poly(np.concatenate([ts - DERIV, ts, ts + DERIV]))
         q = ik.solve(self.geo, pts, side).reshape(3, len(ts), 5)
         idx = np.arange(k0, k1 + 1) % RING
-        self.q[side, idx] = q[1]
-        self.qd[side, idx] = (q[2] - q[0]) / (2 * DERIV)
-        self.qdd[side, idx] = (q[2] - 2 * q[1] + q[0]) / DERIV ** 2
+        cols = slice(5 * side, 5 * side + 5)
+        self.q[idx, cols] = q[1]
+        self.qd[idx, cols] = (q[2] - q[0]) / (2 * DERIV)
+        self.qdd[idx, cols] = (q[2] - 2 * q[1] + q[0]) / DERIV ** 2
+        p = pts.reshape(3, len(ts), 3)
+        self.cart_acc[idx, side] = (p[2] - 2 * p[1] + p[0]) / DERIV ** 2
         self.filled[side] = k1
 
     def fingers(self, side, closed):
@@ -124,22 +157,29 @@ class JuggleController:
 
     # ------------------------------------------------------------------ estimation and throws
     def predict(self, ball, slot):
-        """(catch time, ball centre, ball velocity) where the ball comes down to the slot's catch height."""
+        """(catch time, ball centre, ball velocity) where the hand is to meet the ball for `slot`.
+
+        The ball's state comes from the parabola fitted to its last positions, or, just after the throw,
+        from the throw as planned. Plain floats: this runs every tick of every meet."""
         if self.rec.holder[ball] >= 0:
             return None
         t = self.rec.now
         if self.samples >= FIT_SAMPLES and t - (FIT_SAMPLES - 1) * self.dt >= self.released[ball] + FIT_DELAY:
-            p, v = self.fit(self.hist[:, ball])
-            t_ref = t
+            (p, v), t_ref = self.fit(self.hist[:, ball]), t
         elif ball in self.planned:
             t_ref, p, v = self.planned[ball]
+            p, v = p.tolist(), v.tolist()
         else:
             return None
         z = (slot.catch_point[2] if slot.catch_point else jp.Z_CATCH) + SEAT
-        tau = time_to_height(p, v, z, self.model.opt.timestep)
-        if tau is None:
+        late = descent_time(p[2], v[2], z + CATCH_BAND[0], self.step_dt)
+        if late is None:
             return None
-        return t_ref + tau, flight(p, v, tau, self.model.opt.timestep), flight_velocity(v, tau)
+        early = descent_time(p[2], v[2], z + CATCH_BAND[1], self.step_dt)
+        # phase correction at the catch: meet the ball on time, anywhere in the band around the catch height
+        due = slot.catch_time - t_ref if slot.catch_time is not None else late
+        tau = min(max(due, early if early is not None else 0.0), late)
+        return t_ref + tau, flight_point(p, v, tau, self.step_dt), flight_speed(v, tau)
 
     def release_state(self, side, slot, shift):
         """Palm position, velocity and acceleration at the release of the throw on `slot`."""

@@ -34,23 +34,33 @@ class Recorder:
         self.timeline.append((t, ball, hand))
 
     def tick(self, t, pos, vel):
+        """Drops and collisions, with a cheap test first (this runs every control tick)."""
         self.now = t
-        free = self.holder < 0
-        for b in np.nonzero(free & (pos[:, 2] < DROP_Z))[0]:
-            if b not in self._dropped:
-                self._dropped.add(b)
-                self._event(t, "drop", ball=int(b))
+        if pos[:, 2].min() < DROP_Z:
+            self._drops(t, pos)
         if self._vel is not None:
-            self._collisions(t, pos, vel, free)
-        self._vel = vel.copy()
+            kick = vel - self._vel
+            kick[:, 2] -= G[2] * self.ctrl.dt
+            kick *= kick
+            kick2 = kick.sum(axis=1)
+            kick2[self.holder >= 0] = 0.0
+            if kick2.max() > KICK * KICK:
+                self._collisions(t, pos, np.sqrt(kick2))
+        self._vel = vel
         prog = self.ctrl.program
         while self._seen_transitions < len(prog.transitions):
             tt, a, b = prog.transitions[self._seen_transitions]
             self._event(tt, "transition", **{"from": prog.patterns[a].name, "to": prog.patterns[b].name})
             self._seen_transitions += 1
 
-    def _collisions(self, t, pos, vel, free):
-        kick = np.linalg.norm(vel - self._vel - G * self.ctrl.dt, axis=1)
+    def _drops(self, t, pos):
+        for b in np.nonzero((self.holder < 0) & (pos[:, 2] < DROP_Z))[0]:
+            if b not in self._dropped:
+                self._dropped.add(b)
+                self._event(t, "drop", ball=int(b))
+
+    def _collisions(self, t, pos, kick):
+        free = self.holder < 0
         palms = self.ctrl.data.site_xpos[self.ctrl.palm_site]
         far = np.linalg.norm(pos[:, None] - palms[None], axis=2).min(axis=1) > NEAR_HAND
         for a in np.nonzero(free & far & (kick > KICK))[0]:

@@ -20,14 +20,18 @@ from .juggle_plan import G, Quintic
 
 STATES = ("meet", "decelerate", "accelerate", "follow")
 FOLLOW = 0.05         # s the hand follows the released ball (the paper's 0.05 s)
-OPEN_LEAD = 0.015     # s before release the fingers start to open (they take ~15 ms; the notes: +-30 ms)
+OPEN_LEAD = 0.03      # s before release the fingers open, clear of the ball by the release (the notes: +-30 ms)
 CLOSE_LEAD = 0.01     # s before the catch the fingers start to close over the arriving ball
 STOP_REPLAN = 0.055   # s before the catch the meet stops re-planning (the notes: 50-60 ms)
 REPLAN_TOL = (5e-4, 1e-3)   # s, m: a new estimate closer than this keeps the plan
 REST_MOVE = 0.25      # s to carry a held ball to its rest point
-REST_ACCEL = 0.22     # s to throw from rest
-LONG_DWELL = 1.6      # x the pattern's dwell: a longer hold rests the ball in between
-Z_UP = np.array([0.0, 0.0, SEAT])
+REST_ACCEL = 0.12     # s to throw from rest (a quintic from rest peaks at 1.5 v / T, 34 m/s^2 for 2.7 m/s)
+REST_VZ = 2.6         # m/s: a typical throw, for the rest point of a ball held with no throw decided
+REST_BACK = 0.04      # m: the rest point is nearer the body than the release (the low hand reaches less)
+SCOOP_BACK = 0.06     # m: the bottom of the scoop is this much nearer the body than the release
+MIN_SPEED = 0.3       # m/s: the least vertical speed counted in sharing the dwell
+LONG_DWELL = 1.3      # x the pattern's dwell: a longer hold rests the ball in between
+NOMINAL_FALL = -2.5   # m/s: the fall assumed for a ball not yet thrown
 
 
 class Hand:
@@ -53,13 +57,19 @@ class Hand:
         return Machine(f"hand_{SIDES[self.side]}", [State(s) for s in STATES], ts, initial="meet")
 
     # ------------------------------------------------------------------ start
-    def start_holding(self, k, ball, palm):
-        """At rest at `palm` (the rest point) with `ball` in the cup, to throw it on beat k."""
+    def start_holding(self, k, ball):
+        """At rest with `ball` in the cup, at the bottom of its first throw on beat k; returns the palm."""
         self.k, self.ball, self.caught = k, ball, True
+        self.value, self.throwing = self.program.peek(k), True
+        palm = self.bottom(REST_VZ)
         self.seg = Quintic(0.0, 0.0, palm, np.zeros(3), np.zeros(3), palm, np.zeros(3), np.zeros(3))
         self.machine.force("decelerate", 0.0)
         self.ctrl.fingers(self.side, True)
-        self._decide(0.0)
+        self._decide(0.0, from_rest=True)
+        rest = self.seg.at(self.seg.t1)
+        self.seg = Quintic(0.0, 0.0, rest, np.zeros(3), np.zeros(3), rest, np.zeros(3), np.zeros(3))
+        self.ctrl.plan(self.side, self.seg, 0.0)
+        return rest
 
     def start_empty(self, after, palm):
         self.seg = Quintic(0.0, 0.0, palm, np.zeros(3), np.zeros(3), palm, np.zeros(3), np.zeros(3))
@@ -105,26 +115,27 @@ class Hand:
         est = self.ctrl.predict(self.ball, slot) if self.ball is not None else None
         if est is None:
             t_c = slot.catch_time if slot.catch_time is not None else slot.t - prog.patterns[prog.current].dwell
-            point = np.array(slot.catch_point or jp.catch_point(self.side, 3))
-            target = (t_c, point, np.array([0.0, 0.0, -2.5]))
+            point = list(slot.catch_point or jp.catch_point(self.side, 3))
+            vel = [0.0, 0.0, NOMINAL_FALL]
         else:
-            t_c, ball_p, ball_v = est
-            target = (t_c, ball_p - Z_UP, ball_v)
-        if not force and self.target is not None:
-            if t_from > self.target[0] - STOP_REPLAN:
+            t_c, point, vel = est
+            point = [point[0], point[1], point[2] - SEAT]
+        old = self.target
+        if not force and old is not None:
+            if t_from > old[0] - STOP_REPLAN:
                 return
-            if abs(target[0] - self.target[0]) < REPLAN_TOL[0] and \
-                    np.abs(target[1] - self.target[1]).max() < REPLAN_TOL[1]:
+            if abs(t_c - old[0]) < REPLAN_TOL[0] and max(abs(a - b) for a, b in zip(point, old[1])) < REPLAN_TOL[1]:
                 return
-        self.target = target
-        self.t_catch = target[0]
+        self.target = (t_c, point, vel)
+        self.t_catch = t_c
         p0, v0, a0 = self.seg.state(t_from)
-        self.seg = Quintic(t_from, target[0], p0, v0, a0, target[1], target[2], G)
+        self.seg = Quintic(t_from, t_c, p0, v0, a0, np.array(point), np.array(vel), G)
         self.ctrl.plan(self.side, self.seg, t_from)
 
     # ------------------------------------------------------------------ decelerate
     def _enter_decelerate(self, t):
         self.caught = False
+        self.ctrl.fingers(self.side, True)
         self._decide(t, from_catch=True)
 
     def _confirm(self, t):
@@ -139,35 +150,56 @@ class Hand:
             self.machine.force("meet", t)
             self._enter_meet(t)
 
-    def _decide(self, t, from_catch=False):
+    def _decide(self, t, from_catch=False, from_rest=False):
         """Commit the throw on beat k: a hold (2) rests the ball; a throw plans the carry to the release."""
         t0 = self.t_catch if from_catch else t
         value = self.program.commit(self.k, t)
         slot = self.program.slot(self.k)
         self.value, self.throwing, self.t_split = value, value not in (0, 2), np.inf
         if not self.throwing:
-            self._rest(t0)
             self.k += 2
-            self.t_decide = self.program.slot(self.k).t - REST_ACCEL
+            self.t_decide = self.program.slot(self.k).t - REST_ACCEL - REST_MOVE
+            self._rest(t0, REST_VZ, self.t_decide)
             return
         self.release = self.ctrl.release_state(self.side, slot, 0.0)
         self.t_release = slot.t
-        if slot.t - t0 > LONG_DWELL * self.program.patterns[slot.pattern].dwell + REST_ACCEL:
-            self._rest(t0)
+        if from_rest or slot.t - t0 > LONG_DWELL * self.program.patterns[slot.pattern].dwell:
             self.t_split = slot.t - REST_ACCEL
+            self._rest(t0, self.release[1][2], self.t_split)
             return
         p0, v0, a0 = self.seg.state(t0)
-        self.seg = Quintic(t0, slot.t, p0, v0, a0, *self.release)
-        self.t_split = _split(self.seg, t0)
+        self.t_split, bottom = self._bottom_of_scoop(p0, v0, t0, slot.t)
+        self.seg = Quintic(t0, self.t_split, p0, v0, a0, *bottom)
         self.ctrl.plan(self.side, self.seg, t0)
 
-    def _rest(self, t0):
-        """Carry the ball to the rest point and hold it there (unless it is there already)."""
-        rest = np.array(jp.rest_point(self.side))
+    def _bottom_of_scoop(self, p0, v0, t0, t1):
+        """(time, state) where the carry turns up: the fall and the throw each get a share of the dwell in
+        proportion to their vertical speed, at one steady upward acceleration, so the scoop is as shallow
+        as the dwell allows; the bottom is nearer the body, where the lowered arm still reaches."""
+        pr, vr, _ = self.release
+        dwell = t1 - t0
+        down, up = max(-v0[2], MIN_SPEED), max(vr[2], MIN_SPEED)
+        t_dec = dwell * down / (down + up)
+        push = (down + up) / dwell
+        z = 0.5 * (p0[2] - 0.5 * down * t_dec + pr[2] - 0.5 * up * (dwell - t_dec))
+        xy = 0.5 * (p0[:2] + pr[:2])
+        pos = np.array([min(xy[0], pr[0] - SCOOP_BACK), xy[1], z])
+        vel = np.append((pr[:2] - p0[:2]) / dwell, 0.0)
+        return t0 + t_dec, (pos, vel, np.array([0.0, 0.0, push]))
+
+    def bottom(self, vz):
+        """Where a throw of vertical speed vz starts from rest: REST_ACCEL of steady push below the release."""
+        x, y, z = jp.release_point(self.side, self.value if self.throwing else 3)
+        return np.array([x - REST_BACK, y, z - 0.5 * vz * REST_ACCEL])
+
+    def _rest(self, t0, vz, until):
+        """Carry the ball to the bottom of the coming throw and hold it there (unless it is there already)."""
+        rest = self.bottom(vz)
         p0, v0, a0 = self.seg.state(t0)
         if np.abs(p0 - rest).max() < 1e-6 and not v0.any():
             return
-        self.seg = Quintic(t0, t0 + REST_MOVE, p0, v0, a0, rest, np.zeros(3), np.zeros(3))
+        move = float(np.clip(until - t0, 0.05, REST_MOVE))
+        self.seg = Quintic(t0, t0 + move, p0, v0, a0, rest, np.zeros(3), np.zeros(3))
         self.ctrl.plan(self.side, self.seg, t0)
 
     # ------------------------------------------------------------------ accelerate, follow
@@ -191,9 +223,3 @@ class Hand:
         self.t_release = np.inf
 
 
-def _split(q, t0):
-    """Where the carry's vertical velocity turns from down to up (the end of decelerate)."""
-    ts = np.linspace(t0, q.t1, 24)
-    vz = q.at(ts, 1)[:, 2]
-    up = np.nonzero(vz > 0)[0]
-    return float(ts[up[0]]) if len(up) else float(q.t1)

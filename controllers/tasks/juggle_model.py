@@ -29,8 +29,10 @@ HALF_SHOULDER = 0.129    # x height, midline to shoulder
 PALM = (0.11, 0.084, 0.016)   # length, width, thickness (m): palm + finger = the 0.189 m hand
 FINGER_LENGTH = 0.075
 HAND_SPLIT = {"palm": 0.70, "finger": 0.20, "thumb": 0.10}   # of the hand's mass
-LIP = 0.006             # radius of the heel and outer lips that make the palm a shallow cup
-SEAT = BALL_RADIUS      # a seated ball rests on the palm, the lips 1 mm clear of it
+LIP = 0.008             # radius of the four lips that make the palm a cup
+LIP_OFFSET = 0.030      # lip axes from the cup's centre: a ball rests on all four, its slopes ~45 degrees
+#: height of a seated ball's centre above the palm surface (resting on the lips, 4 mm clear of the palm)
+SEAT = LIP + float(np.sqrt((BALL_RADIUS + LIP) ** 2 - LIP_OFFSET ** 2))
 CONTACT = dict(condim=4, friction=np.array([1.0, 0.005, 0.0001]), solref=np.array([0.005, 1.0]),
                solimp=np.array([0.95, 0.99, 0.001, 0.5, 2.0]), margin=0.0)
 BALL_BIT, HAND_BIT = 1, 2   # balls collide with balls, hands and floor; hands only with balls
@@ -43,6 +45,7 @@ ARM_SERVOS = {"shoulder_flex": ("shoulder", 30.0, 1.0), "shoulder_abd": ("should
               "shoulder_rot": ("shoulder", 30.0, 1.0), "elbow": ("elbow", 35.0, 1.0), "wrist": ("wrist", 40.0, 1.0)}
 ARM_JOINTS = tuple(ARM_SERVOS)
 FINGER_WN = 60.0        # finger and thumb close in about 30 ms
+FINGER_ARMATURE = 1e-5  # kg m^2: a light paddle, so the 0.15 N m grip swings it in ~40 ms
 GRIP_TORQUE = 0.15      # N m at the finger hinge: about 3 N on a ball 5 cm out (the notes' grip)
 SHOULDER_ROM = {"shoulder_abd": np.radians((-30.0, 90.0)), "shoulder_rot": np.radians((-60.0, 90.0))}
 FINGER_RANGE = np.radians((0.0, 140.0))
@@ -127,7 +130,7 @@ def _arm(spec, rig, torso, human, side):
                        s["forearm"].length, 0.5 * PALM[0] + 0.005, 0.0)
 
 
-def _hinge(body, name, axis, joint_range):
+def _hinge(body, name, axis, joint_range, armature=0.002):
     j = body.add_joint()
     j.name = name
     j.type = mujoco.mjtJoint.mjJNT_HINGE
@@ -135,7 +138,7 @@ def _hinge(body, name, axis, joint_range):
     j.range = np.asarray(joint_range, dtype=float)
     j.limited = mujoco.mjtLimited.mjLIMITED_TRUE
     j.solref_limit = np.array([0.004, 1.0])
-    j.armature = 0.002
+    j.armature = armature
     return j
 
 
@@ -143,8 +146,9 @@ def _hand(spec, rig, fore, human, side, fore_len):
     """Palm (a box whose surface is the hand frame's x = 0 plane, normal +x), finger and thumb paddles.
 
     The hand hangs along -z at rest with the palm facing +x, so with the elbow bent 90 degrees it points
-    forward, palm up. The finger hinges at the palm's far edge, the thumb at its inner edge (toward the
-    body's midline); both lean in over a seated ball when they close.
+    forward, palm up. The finger hinges at the palm's far edge, the thumb at its outer edge (a palm-up
+    right hand has its thumb on the right); both lean in over a seated ball when they close. The thumb
+    stops the outward roll of a ball caught from the other hand, and pushes it inward for the throw.
     """
     m = 1.0 if side == "left" else -1.0
     length, width, thick = PALM
@@ -157,13 +161,14 @@ def _hand(spec, rig, fore, human, side, fore_len):
     set_inertia(palm, pm, (-thick / 2, 0, -length / 2), _box_inertia(pm, thick, width, length))
     _solid(rig, palm, Shape("box", (thick / 2, width / 2, length / 2), (-thick / 2, 0, -length / 2)))
     seat_z = -0.5 * length - 0.005
-    # the heel lip (toward the wrist) and the outer lip (away from the thumb) make a shallow cup
-    _solid(rig, palm, Shape("cylinder", (LIP, 0.5 * width - LIP), (LIP, 0, seat_z + 0.030), (0, 1, 0)), capsule=True)
-    _solid(rig, palm, Shape("cylinder", (LIP, 0.5 * length - 0.01), (LIP, m * 0.030, seat_z), (0, 0, 1)), capsule=True)
+    # four lips around the seat make a cup: the ball rests on them, held sideways by their slopes
+    for dy, dz, axis in ((0, 1, (0, 1, 0)), (0, -1, (0, 1, 0)), (1, 0, (0, 0, 1)), (-1, 0, (0, 0, 1))):
+        centre = (LIP, dy * LIP_OFFSET, seat_z + dz * LIP_OFFSET)
+        _solid(rig, palm, Shape("cylinder", (LIP, 0.8 * LIP_OFFSET), centre, axis), capsule=True)
     palm.add_site(name=f"palm_centre_{side}", pos=[0.0, 0.0, seat_z])
     palm.add_site(name=f"seat_{side}", pos=[SEAT, 0.0, seat_z])
     _paddle(spec, rig, palm, f"finger_{side}", (0, 0, -length), (0, -1, 0), (0, 0, -1), width, mass * HAND_SPLIT["finger"])
-    _paddle(spec, rig, palm, f"thumb_{side}", (0, -m * width / 2, seat_z), (0, 0, m), (0, -m, 0), 0.06,
+    _paddle(spec, rig, palm, f"thumb_{side}", (0, m * width / 2, seat_z), (0, 0, -m), (0, m, 0), 0.06,
             mass * HAND_SPLIT["thumb"])
     return palm
 
@@ -179,12 +184,12 @@ def _paddle(spec, rig, palm, name, pos, axis, along, width, mass):
     dims = np.abs(along) * half + (1 - np.abs(along) - np.abs(axis)) * thick / 2 + np.abs(axis) * width / 2
     set_inertia(body, mass, along * half, _box_inertia(mass, *(2 * dims)))
     _solid(rig, body, Shape("box", tuple(dims), tuple(along * half - np.array([thick / 2, 0, 0])), (0, 0, 1)))
-    _hinge(body, name, axis, FINGER_RANGE)
+    _hinge(body, name, axis, FINGER_RANGE, armature=FINGER_ARMATURE)
     a = spec.add_actuator()
     a.name = name
     a.trntype = mujoco.mjtTrn.mjTRN_JOINT
     a.target = name
-    inertia = mass * FINGER_LENGTH ** 2 / 3 + 0.002
+    inertia = mass * FINGER_LENGTH ** 2 / 3 + FINGER_ARMATURE
     kp, kv = gains(inertia, FINGER_WN, 1.0)
     a.gainprm[0] = kp
     a.biastype = mujoco.mjtBias.mjBIAS_AFFINE

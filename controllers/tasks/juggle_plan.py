@@ -8,6 +8,8 @@ puts the ball at p + v tau + g (tau^2 + dt tau) / 2, a g dt tau / 2 below the te
 after 0.3 s at 1 ms, enough to make a velocity-matched catch bounce, measured_notes.md). Every prediction,
 fit and throw here uses that discrete form, so a free ball follows it to round-off.
 """
+import math
+
 import numpy as np
 
 G = np.array([0.0, 0.0, -9.81])
@@ -63,14 +65,24 @@ def flight_velocity(v, tau):
     return v + G * np.asarray(tau, dtype=float)[..., None]
 
 
-def time_to_height(p, v, z, dt):
-    """Seconds until a ball at p, v comes down through height z (None if it never gets there)."""
-    a, b, c = 0.5 * G[2], v[2] + 0.5 * G[2] * dt, p[2] - z
+def descent_time(z0, vz, z, dt):
+    """Seconds until a ball at height z0 rising at vz comes down through z (None if it never gets there)."""
+    a, b, c = 0.5 * G[2], vz + 0.5 * G[2] * dt, z0 - z
     disc = b * b - 4 * a * c
     if disc < 0:
         return None
-    tau = (-b - np.sqrt(disc)) / (2 * a)
+    tau = (-b - math.sqrt(disc)) / (2 * a)
     return tau if tau > 0 else None
+
+
+def flight_point(p, v, tau, dt):
+    """flight() for one time, on plain floats (a list)."""
+    drop = 0.5 * G[2] * (tau * tau + dt * tau)
+    return [p[0] + v[0] * tau, p[1] + v[1] * tau, p[2] + v[2] * tau + drop]
+
+
+def flight_speed(v, tau):
+    return [v[0], v[1], v[2] + G[2] * tau]
 
 
 def throw_velocity(p0, p1, duration, dt):
@@ -92,6 +104,5 @@ class ParabolaFit:
         self.samples = samples
 
     def __call__(self, positions):
-        """(p, v) now from `positions` (samples, 3), oldest first."""
-        pv = self.solver @ (positions - self.drop)
-        return pv[0], pv[1]
+        """[[p], [v]] now (as lists) from `positions` (samples, 3), oldest first."""
+        return (self.solver @ (positions - self.drop)).tolist()

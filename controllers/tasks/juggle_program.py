@@ -14,6 +14,9 @@ from . import juggle_patterns as jp
 from . import siteswap
 
 
+AIR_START = 0.1       # s: balls in the air at the start left their hand at least this long before it
+
+
 def hand_of(k):
     """0 left, 1 right: the right hand throws on even beats."""
     return 1 - (k % 2)
@@ -62,7 +65,8 @@ class Program:
             land = value - back
             if land < 0 or value == 0:
                 continue
-            thrown = Slot(-back, t0 - back * p.beat, self.current, value)
+            # a throw the steady state would make after the start is made before it, a little higher
+            thrown = Slot(-back, min(t0 - back * p.beat, -AIR_START), self.current, value)
             target = self.slot(land)
             target.ball, target.arrives = ball, value
             if land in (0, 1):

@@ -9,19 +9,18 @@ asks the driver what Blender now shows, through files:
 A timer (`bpy.app.timers`) polls DIR every few milliseconds, so every answer is given from Blender's own
 event loop, between the events the pilot's clicks and keys caused. The driver never clicks: what it does
 itself is only what a user would do with a menu or a field (open the sidebar, set a setting and push
-an undo step, save), and each reply says what it did.
+an undo step, save, frame the bake for a screenshot, quit), and each reply says what it did.
 
 While a Simulate operator runs modally, the driver also records what the operator shows in the status
 bar (workspace.status_text_set, observed and passed on unchanged) and the operator's own state.
 """
 import hashlib
 import json
+import math
 import os
 import sys
 import time
 import traceback
-
-import math
 
 import bpy
 from mathutils import Euler
@@ -139,7 +138,7 @@ def state():
         "active_panel_category": ui.active_panel_category if ui else None,
         "is_dirty": bpy.data.is_dirty,
         "filepath": bpy.data.filepath,
-        "undo_steps": _undo_steps(),
+        "operators_done": _operators_done(),
         "draws": dict(DRAWS),
     }
     if op is not None:
@@ -149,7 +148,8 @@ def state():
     return out
 
 
-def _undo_steps():
+def _operators_done():
+    """How many operators the window manager keeps in its history (Edit > Undo History's source)."""
     try:
         return len(bpy.context.window_manager.operators)
     except Exception:  # noqa: BLE001 - a report, never a failure of its own

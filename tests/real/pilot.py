@@ -5,15 +5,19 @@
 Starts Blender with the installed extension and the driver (tests/real/driver.py), then:
   sidebar    the driver opens the 3D viewport's sidebar and reports the regions' geometry
   tab        click down the sidebar's tab strip until the driver reports the "Active Motion" tab open
-  sections   hover down the sidebar (hovering changes nothing) and ask the driver what is under the
-             pointer, to find every task's fields and its "Simulate ..." button; screenshot
-  settings   the driver sets two swing settings, as typing in the fields would (one undo step)
+  sections   hover down the sidebar, page by page (mouse wheel), and ask the driver what is under the
+             pointer (hovering changes nothing), to find every task's fields and its "Simulate ..."
+             button; screenshots of the sidebar (sidebar.png) and of all its sections (sidebar-all.png)
+  settings   the driver sets swing settings, as typing in the fields would (one undo step); the run
+             to be cancelled is long (ESC_SECONDS)
   progress   click "Simulate Swing"; mid-run screenshot; the driver reads back the status text
   esc        Esc cancels; the scene is exactly as before (objects, actions, frame range)
-  bake       click "Simulate Swing" again and let it run to the end: the rig is baked
+  bake       seconds back to 40, click "Simulate Swing" again and let it run to the end: the rig is baked
   undo       one Ctrl+Z removes the whole bake; Ctrl+Shift+Z brings it back
   save-quit  save (the driver: File > Save As), quit with Ctrl+Q
-  reopen     a new Blender opens the file: settings and animation as saved; screenshot of a baked frame
+  reopen     a new Blender opens the file: settings and animation (keys, evaluated bones) as saved
+  viewport   a frame of the baked swing in the viewport (swing-viewport.png)
+  log        no Python traceback in Blender's output
 
 Each step prints "ok" or "FAIL" with what was seen; a step whose prerequisite failed prints FAIL too,
 saying which. Exit status 1 when any step failed. Nothing waits a fixed time where a condition can be
@@ -28,7 +32,7 @@ import time
 import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from blender_ui import Blender, Failure, Screen, mean_abs_diff, wait_until  # noqa: E402
+from blender_ui import Blender, Failure, Screen, mean_abs_diff, stack, wait_until  # noqa: E402
 
 TASK_SETTINGS = {"start_angle": 15.0, "seed": 3, "seconds": 40.0}  # for the bake; must survive save, reopen
 ESC_SECONDS = 240.0   # the run cancelled with Esc is long, so that Esc lands well before its end
@@ -130,13 +134,16 @@ class Pilot:
             raise Failure(f"no status bar below the areas (lowest area starts at y={bottom})")
         return self.screen.region_box({"x": 0, "y": 0, "width": self.geo["window"]["width"], "height": bottom})
 
-    def click_button(self, name):
-        x, y = self.found["buttons"][name]
+    def click_button(self, task):
+        """Click a task's "Simulate ..." button, after checking by hovering that it is under the pointer."""
+        sec = self.found["sections"][task]
+        x, y = self.found["x"], self.scroll_into_view(sec["view_y"])
         self.screen.move(x, y)
-        under = (self.settle(), self.blender.ask("under_pointer"))[1]
-        if under["command"] != self.found["commands"][name]:
+        self.settle()
+        under = self.blender.ask("under_pointer")
+        if under["command"] != sec["command"]:
             raise Failure(f"before clicking, the pointer at ({x:.0f}, {y:.0f}) is over {under}, "
-                          f"not the {name!r} button")
+                          f"not the {sec['command']} button")
         self.screen.click(x, y)
 
     def dump(self, name, poses=False):
@@ -174,7 +181,7 @@ class Pilot:
         seen = []
         for dy in range(int(0.3 * unit), side["height"], max(4, int(unit / 2))):
             x, y = edge, top - dy
-            for attempt in range(3):  # a click that lands while Blender is busy drawing may need a second
+            for attempt in range(2):  # a click that lands while Blender is busy drawing may need a second
                 self.screen.move(x, y)
                 before = self.settle()["active_panel_category"]
                 self.screen.click(x, y)
@@ -193,45 +200,102 @@ class Pilot:
         raise Failure(f"no 'Active Motion' tab on the sidebar's tab strip; tabs met (name, y): {seen}")
 
     def step_sections(self):
-        """Hover down the sidebar; the driver names the field or button under the pointer at each height."""
+        """Hover down the sidebar, page by page (the mouse wheel scrolls it), and ask the driver what is under
+        the pointer at each height: every task's fields and its "Simulate ..." button. Screenshots: the
+        first page with the tabs (sidebar.png), and all pages stacked (sidebar-all.png)."""
         side, unit = self.geo["view3d"]["sidebar"], self.geo["widget_unit"]
         x = side["x"] + side["width"] * 0.45
         top = side["y"] + side["height"]
-        rows = []   # (y, what) runs of the same thing under the pointer
-        for dy in range(2, side["height"], max(3, int(unit / 4))):
-            y = top - dy
-            self.screen.move(x, y)
-            self.settle()
-            under = self.blender.ask("under_pointer")
-            what = (f"command {under['command']}" if under["command"] else
-                    f"field {under['property']['path']}" if under["property"] else None)
-            if rows and rows[-1][1] == what:
-                rows[-1][0].append(y)
-            else:
-                rows.append(([y], what))
-        commands = {}
+        rows = []   # [view y (top..bottom), what] runs of the same thing under the pointer
+        pages = []  # (screenshot of the panels, the view's top)
+        self.sidebar_to_top()
+        while True:
+            view = self.blender.ask("sidebar_view")
+            for dy in range(2, side["height"], max(3, int(unit / 4))):
+                y = top - dy
+                self.screen.move(x, y)
+                self.settle()
+                under = self.blender.ask("under_pointer")
+                what = (f"command {under['command']}" if under["command"] else
+                        f"field {under['property']['path']}" if under["property"] else None)
+                vy = view["top"] - dy
+                if rows and rows[-1][1] == what and rows[-1][0][-1] >= vy:
+                    rows[-1][0].append(vy)
+                elif not rows or vy < rows[-1][0][-1]:   # below what the earlier pages covered
+                    rows.append(([vy], what))
+            self.screen.move(*self.viewport_point())  # no hover highlight in the screenshot
+            self.redrawn()
+            n = len(pages)
+            if n == 0:
+                Screen.shot(os.path.join(self.shots, "sidebar.png"))
+            panels = dict(side, width=side["width"] - int(round(1.1 * unit)))
+            if side["alignment"] != "RIGHT":
+                panels["x"] = side["x"] + int(round(1.1 * unit))
+            pages.append((Screen.shot(os.path.join(self.out, f"sidebar-page-{n}.png"),
+                                      self.screen.region_box(panels)), view["top"]))
+            if not self.scroll_sidebar(0.8 * side["height"]):
+                break
+        stacked = stack([(png, int(round(pages[0][1] - vtop))) for png, vtop in pages],
+                        os.path.join(self.shots, "sidebar-all.png"))
+        sections, fields = [], []
         for ys, what in rows:
             m = re.fullmatch(r"command bpy\.ops\.active_motion\.simulate_(\w+)\(\)", what or "")
+            if what and what.startswith("field ") and what[6:] not in fields:
+                fields.append(what[6:])
             if m:
-                commands[m.group(1)] = (what.split(" ", 1)[1], (x, sum(ys) / len(ys)))
-        fields = [what.split(" ", 1)[1] for _, what in rows if what and what.startswith("field ")]
-        self.found["buttons"] = {t: pos for t, (_, pos) in commands.items()}
-        self.found["commands"] = {t: cmd for t, (cmd, _) in commands.items()}
-        self.found["tasks_in_ui"] = sorted(commands)
-        self.save_json("sidebar-rows.json", [{"y": [min(ys), max(ys)], "under_pointer": w} for ys, w in rows])
-        # the pointer off the panel, so that no hover highlight is in the screenshot
-        self.screen.move(*self.viewport_point())
-        self.redrawn()
-        full = Screen.shot(os.path.join(self.shots, "sidebar.png"))
-        crop = Screen.shot(os.path.join(self.shots, "sidebar-panel.png"), self.screen.region_box(side))
-        if "swing" not in commands:
-            raise Failure(f"no 'Simulate Swing' button found by hovering; under the pointer: {rows}")
-        missing = [f for f in ("schedule", "start_angle", "seconds") if f not in fields]
+                sections.append({"task": m.group(1), "command": what.split(" ", 1)[1],
+                                 "view_y": sum(ys) / len(ys), "fields": fields})
+                fields = []
+        self.found["sections"] = {sec["task"]: sec for sec in sections}
+        self.found["x"] = x
+        self.save_json("sidebar-rows.json", {"rows": [{"view_y": [max(ys), min(ys)], "under_pointer": w}
+                                                     for ys, w in rows], "sections": sections,
+                                            "pages": [{"png": p, "view_top": t} for p, t in pages]})
+        self.sidebar_to_top()
+        if "swing" not in self.found["sections"]:
+            raise Failure(f"no 'Simulate Swing' button found by hovering; sections found: {sections}")
+        missing = [f for f in ("schedule", "start_angle", "seconds") if f not in self.found["sections"]["swing"]["fields"]]
         if missing:
-            raise Failure(f"the Swing section lacks the fields {missing}; fields found: {fields}")
-        x, y = self.found["buttons"]["swing"]
-        return (f"task sections with a Simulate button: {sorted(commands)}; Swing fields {fields}; "
-                f"'Simulate Swing' at ({x:.0f}, {y:.0f}); screenshots {full}, {crop}")
+            raise Failure(f"the Swing section lacks the fields {missing}: {self.found['sections']['swing']}")
+        tasks = self.args.tasks.split(",") if self.args.tasks else []
+        without = [t for t in tasks if t not in self.found["sections"]]
+        return ("task sections (fields, then the Simulate button), top to bottom: "
+                + "; ".join(f"{sec['task']}: {len(sec['fields'])} fields {sec['fields']}" for sec in sections)
+                + (f"; command-line tasks with no section yet: {without}" if without else "")
+                + f"; {len(pages)} sidebar page(s); screenshots {self.shots}/sidebar.png, {stacked}")
+
+    def sidebar_to_top(self):
+        while self.scroll_sidebar(-10_000):
+            pass
+
+    def scroll_sidebar(self, pixels):
+        """Scroll the sidebar with the mouse wheel by about `pixels` (negative: up); False if it did not move."""
+        side = self.geo["view3d"]["sidebar"]
+        x, y = side["x"] + side["width"] * 0.45, side["y"] + side["height"] * 0.5
+        start = last = self.blender.ask("sidebar_view")["top"]
+        while abs(last - start) < abs(pixels):
+            self.screen.wheel(x, y, down=pixels > 0)
+            self.settle()
+            now = self.blender.ask("sidebar_view")["top"]
+            if now == last:
+                break
+            last = now
+        return last != start
+
+    def scroll_into_view(self, view_y):
+        """Scroll the sidebar until the view's height view_y is well inside it; its window y then."""
+        side = self.geo["view3d"]["sidebar"]
+        top = side["y"] + side["height"]
+        margin = self.geo["widget_unit"] * 0.6  # half a button, and a little
+        for _ in range(50):
+            view = self.blender.ask("sidebar_view")
+            y = top - (view["top"] - view_y)
+            if side["y"] + margin <= y <= top - margin:
+                return y
+            # below the middle: scroll down (positive) by the distance to the middle; above: up
+            if not self.scroll_sidebar((side["y"] + side["height"] / 2) - y):
+                break
+        raise Failure(f"could not scroll the sidebar to show view height {view_y}")
 
     def step_settings(self):
         values = dict(TASK_SETTINGS, seconds=ESC_SECONDS)
@@ -372,7 +436,7 @@ class Pilot:
         self.blender.wait_exit(30)
         self.blender.log.close()
         self.blender = None
-        return f"frame {frame} of the baked swing (local view of the baked objects): {shot}, {crop}"
+        return f"frame {frame} of the baked swing (the baked objects, framed): {shot}, {crop}"
 
     def step_log(self):
         """Python errors in Blender's own output are failures too (an add-on's draw() can fail silently)."""
@@ -460,6 +524,7 @@ def main():
     ap.add_argument("--user", required=True, help="BLENDER_USER_RESOURCES with the extension installed")
     ap.add_argument("--out", default="/work/out/real/ui", help="JSON, logs and the saved .blend")
     ap.add_argument("--shots", default="/work/out/ui", help="the screenshots")
+    ap.add_argument("--tasks", default="", help="the command line's tasks, comma-separated (for the report)")
     ap.add_argument("--frame", default="peak", type=lambda v: v if v == "peak" else int(v),
                     help='the baked frame in the viewport screenshot ("peak": the widest swing)')
     p = Pilot(ap.parse_args())

@@ -28,7 +28,7 @@ FIT_DELAY = 0.015     # s after the release before a position counts as free fli
 FINGER_DEG = {"open": 45.0, "closed": 125.0}
 CLEAR = 0.01          # m of clearance collision avoidance keeps between balls
 #: m below and above the catch height where the hand may meet a ball early or late, to catch it on time
-CATCH_BAND = (-0.08, 0.10)
+CATCH_BAND = (-0.06, 0.08)
 
 
 class JuggleController:

@@ -21,14 +21,13 @@ from .juggle_plan import G, Quintic
 STATES = ("meet", "decelerate", "accelerate", "follow")
 FOLLOW = 0.05         # s the hand follows the released ball (the paper's 0.05 s)
 OPEN_LEAD = 0.03      # s before release the fingers open, clear of the ball by the release (the notes: +-30 ms)
-CLOSE_LEAD = 0.01     # s before the catch the fingers start to close over the arriving ball
+CLOSE_LEAD = 0.02     # s before the catch the fingers start to close (they take ~40 ms to meet the ball)
 STOP_REPLAN = 0.055   # s before the catch the meet stops re-planning (the notes: 50-60 ms)
 REPLAN_TOL = (5e-4, 1e-3)   # s, m: a new estimate closer than this keeps the plan
 REST_MOVE = 0.25      # s to carry a held ball to its rest point
 REST_ACCEL = 0.12     # s to throw from rest (a quintic from rest peaks at 1.5 v / T, 34 m/s^2 for 2.7 m/s)
 REST_VZ = 2.6         # m/s: a typical throw, for the rest point of a ball held with no throw decided
 REST_BACK = 0.04      # m: the rest point is nearer the body than the release (the low hand reaches less)
-SCOOP_BACK = 0.06     # m: the bottom of the scoop is this much nearer the body than the release
 MIN_SPEED = 0.3       # m/s: the least vertical speed counted in sharing the dwell
 LONG_DWELL = 1.3      # x the pattern's dwell: a longer hold rests the ball in between
 NOMINAL_FALL = -2.5   # m/s: the fall assumed for a ball not yet thrown
@@ -168,24 +167,25 @@ class Hand:
             self._rest(t0, self.release[1][2], self.t_split)
             return
         p0, v0, a0 = self.seg.state(t0)
-        self.t_split, bottom = self._bottom_of_scoop(p0, v0, t0, slot.t)
+        self.t_split, bottom = self._bottom_of_scoop(p0, v0, a0, t0, slot.t)
         self.seg = Quintic(t0, self.t_split, p0, v0, a0, *bottom)
         self.ctrl.plan(self.side, self.seg, t0)
 
-    def _bottom_of_scoop(self, p0, v0, t0, t1):
-        """(time, state) where the carry turns up: the fall and the throw each get a share of the dwell in
-        proportion to their vertical speed, at one steady upward acceleration, so the scoop is as shallow
-        as the dwell allows; the bottom is nearer the body, where the lowered arm still reaches."""
-        pr, vr, _ = self.release
+    def _bottom_of_scoop(self, p0, v0, a0, t0, t1):
+        """(time, state) where the carry turns up. Across (x, y) the hand follows one quintic from catch
+        to release, so the ball is not shaken sideways; in z the fall and the throw each get a share of
+        the dwell in proportion to their speed, at one steady upward push, the shallowest scoop the dwell
+        allows."""
+        pr, vr, ar = self.release
         dwell = t1 - t0
         down, up = max(-v0[2], MIN_SPEED), max(vr[2], MIN_SPEED)
         t_dec = dwell * down / (down + up)
         push = (down + up) / dwell
         z = 0.5 * (p0[2] - 0.5 * down * t_dec + pr[2] - 0.5 * up * (dwell - t_dec))
-        xy = 0.5 * (p0[:2] + pr[:2])
-        pos = np.array([min(xy[0], pr[0] - SCOOP_BACK), xy[1], z])
-        vel = np.append((pr[:2] - p0[:2]) / dwell, 0.0)
-        return t0 + t_dec, (pos, vel, np.array([0.0, 0.0, push]))
+        across = Quintic(t0, t1, p0, v0, np.array([0.0, 0.0, a0[2]]), pr, vr, ar)
+        p, v, a = across.state(t0 + t_dec)
+        p[2], v[2], a[2] = z, 0.0, push
+        return t0 + t_dec, (p, v, a)
 
     def bottom(self, vz):
         """Where a throw of vertical speed vz starts from rest: REST_ACCEL of steady push below the release."""

@@ -43,7 +43,7 @@ Z_RELEASE = 1.16
 Z_CATCH = 1.20
 GEOMETRY = {
     "cross": {"release": 0.08, "catch": 0.28},
-    "self": {"release": 0.10, "catch": 0.30},
+    "self": {"release": 0.17, "catch": 0.30},
     "pass": {"release": 0.10, "catch": 0.12},
 }
 Z_PASS_CATCH = 1.14   # a pass is caught low, under the high throws

@@ -38,3 +38,17 @@ def command_at(schedule, t):
 
 def to_text(schedule):
     return ",".join(f"{n}:{s:g}" for n, s in schedule)
+
+
+def fitted(schedule, seconds):
+    """The schedule as it runs in a clip of `seconds`: cut at the clip's end, or its last command held."""
+    out, t = [], 0.0
+    for name, dur in schedule:
+        if t + dur >= seconds - 1e-9:
+            out.append((name, seconds - t))
+            return out
+        out.append((name, dur))
+        t += dur
+    name, dur = out[-1]
+    out[-1] = (name, dur + seconds - t)
+    return out

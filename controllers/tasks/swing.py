@@ -34,6 +34,7 @@ class Settings:
         plan = sched.parse(self.schedule, COMMANDS)
         seconds = self.seconds if self.seconds is not None else sum(s for _, s in plan)
         check_seconds(seconds)
+        plan = sched.fitted(plan, seconds)  # recorded as run: cut at the clip's end, or the last one held
         if not (math.isfinite(self.start_angle) and -80 < self.start_angle < 80):
             raise InputError("--start-angle", self.start_angle, "degrees strictly between -80 and 80")
         bodies.check_human(self.height, self.mass, "child")
@@ -61,7 +62,7 @@ def scenario(settings):
     postures = solve_postures(model)
     ctrl = SwingController(model, data, sched.parse(s.schedule, COMMANDS), postures,
                            np.random.default_rng(s.seed), s.variation, CONTROL_DT)
-    law = "lean_back" if s.start_angle > 0 else "pull_in"
+    law = "pull_in" if s.start_angle > 0 else "lean_back"  # released in the pose of its first state
     pose(model, data, postures[law], math.radians(s.start_angle))
     ctrl.start(s.start_angle)
     params = {"seconds": s.seconds, "schedule": s.schedule, "start_angle": s.start_angle, "height": s.height,

@@ -92,8 +92,7 @@ class SwingController:
         to_coast = [Transition("ahead_forward", "coast", lambda o: coast(o) and at_front(o), "user: coast"),
                     Transition("behind_backward", "coast", lambda o: coast(o) and at_back(o), "user: coast")]
         # pumping resumes at once, in the phase the swing is in: waiting for the next extreme would lose the
-        # half-cycle in progress (the held pose is often that phase's own, so nothing would change), and the
-        # first extremes after a coast must already gain
+        # half-cycle in progress, and the first extremes after a coast must already gain
         resume = lambda o: o["command"] == "pump"
         from_coast = [
             Transition("coast", "ahead_forward", lambda o: resume(o) and o["phi"] >= 0 and o["phidot"] >= 0, "user: pump"),

@@ -146,7 +146,8 @@ def start(model, data, ctrl, geo):
         data.qpos[ctrl.arm_qpos[side]] = ik.solve(geo, palm, side)[0]
     for ball, thrown, target in air:
         lift = np.array([0, 0, SEAT])
-        p0 = np.array(jp.release_point(hand_of(thrown.k), thrown.value)) + lift
+        pat = ctrl.program.patterns[thrown.pattern]
+        p0 = np.array(jp.release_point(pat, hand_of(thrown.k), thrown.value, thrown.value)) + lift
         v0 = throw_velocity(p0, np.array(target.catch_point) + lift, target.catch_time - thrown.t, dt)
         tau = -thrown.t
         _place(model, data, ctrl, ball, flight(p0, v0, tau, dt), v0 + np.array([0, 0, -9.81]) * tau)

@@ -171,7 +171,7 @@ class JuggleController:
             p, v = p.tolist(), v.tolist()
         else:
             return None
-        z = (slot.catch_point[2] if slot.catch_point else jp.Z_CATCH) + SEAT
+        z = (slot.catch_point[2] if slot.catch_point else jp.Z_BOTTOM + 0.2) + SEAT
         late = descent_time(p[2], v[2], z + CATCH_BAND[0], self.step_dt)
         if late is None:
             return None
@@ -183,17 +183,18 @@ class JuggleController:
 
     def release_state(self, side, slot, shift):
         """Palm position, velocity and acceleration at the release of the throw on `slot`."""
-        p = np.array(jp.release_point(side, slot.value)) + np.array([shift, 0.0, 0.0])
+        p = self.program.patterns[slot.pattern]
+        pos = np.array(jp.release_point(p, side, slot.arrives, slot.value)) + np.array([shift, 0.0, 0.0])
         target = self.program.slot(slot.k + slot.value)
         lift = np.array([0.0, 0.0, SEAT])
-        v = throw_velocity(p + lift, np.array(target.catch_point) + lift, target.catch_time - slot.t,
-                           self.model.opt.timestep)
-        return p, v, np.zeros(3)
+        span = target.catch_time - self.program.throw_time(slot.k)
+        return pos, throw_velocity(pos + lift, np.array(target.catch_point) + lift, span, self.step_dt), np.zeros(3)
 
     def avoid(self, side, slot, release):
         """Collision avoidance: 0, or the x shift (twice the ball radius) that clears a ball in the air."""
         target = self.program.slot(slot.k + slot.value)
-        span = target.catch_time - slot.t
+        t0 = self.program.throw_time(slot.k)
+        span = target.catch_time - t0
         taus = np.linspace(0.0, span, 30)
         lift = np.array([0.0, 0.0, SEAT])
         mine = flight(release[0] + lift, release[1], taus, self.model.opt.timestep)
@@ -201,13 +202,13 @@ class JuggleController:
             if other == self.hands[side].ball or self.rec.holder[other] >= 0 or other not in self.planned:
                 continue
             t_ref, p, v = self.planned[other]
-            theirs = flight(p, v, slot.t + taus - t_ref, self.model.opt.timestep)
+            theirs = flight(p, v, t0 + taus - t_ref, self.model.opt.timestep)
             gap = np.linalg.norm(mine - theirs, axis=1)
-            live = slot.t + taus < self.rec.catch_due.get(other, np.inf)
+            live = t0 + taus < self.rec.catch_due.get(other, np.inf)
             if live.any() and gap[live].min() < 2 * BALL_RADIUS + CLEAR:
                 j = int(np.argmin(np.where(live, gap, np.inf)))
                 sign = 1.0 if mine[j, 0] >= theirs[j, 0] else -1.0
-                self.rec.avoided(slot.t, self.hands[side].ball, other)
+                self.rec.avoided(t0, self.hands[side].ball, other)
                 return sign * 2 * BALL_RADIUS
         return 0.0
 

@@ -20,6 +20,7 @@ from .juggle_plan import G, Quintic
 
 STATES = ("meet", "decelerate", "accelerate", "follow")
 FOLLOW = 0.05         # s the hand follows the released ball (the paper's 0.05 s)
+FOLLOW_PULL = 15.0    # m/s^2 the hand slows in z while following: more than g, so the ball lifts off
 OPEN_LEAD = 0.03      # s before release the fingers open, clear of the ball by the release (the notes: +-30 ms)
 CLOSE_LEAD = 0.02     # s before the catch the fingers start to close (they take ~40 ms to meet the ball)
 STOP_REPLAN = 0.055   # s before the catch the meet stops re-planning (the notes: 50-60 ms)
@@ -113,8 +114,9 @@ class Hand:
         self.ball = slot.ball
         est = self.ctrl.predict(self.ball, slot) if self.ball is not None else None
         if est is None:
-            t_c = slot.catch_time if slot.catch_time is not None else slot.t - prog.patterns[prog.current].dwell
-            point = list(slot.catch_point or jp.catch_point(self.side, 3))
+            pat = prog.patterns[prog.current]
+            t_c = slot.catch_time if slot.catch_time is not None else prog.throw_time(self.k) - pat.dwell
+            point = list(slot.catch_point or jp.catch_point(pat, self.side, 3, 3))
             vel = [0.0, 0.0, NOMINAL_FALL]
         else:
             t_c, point, vel = est
@@ -157,17 +159,17 @@ class Hand:
         self.value, self.throwing, self.t_split = value, value not in (0, 2), np.inf
         if not self.throwing:
             self.k += 2
-            self.t_decide = self.program.slot(self.k).t - REST_ACCEL - REST_MOVE
+            self.t_decide = self.program.throw_time(self.k) - REST_ACCEL - REST_MOVE
             self._rest(t0, REST_VZ, self.t_decide)
             return
         self.release = self.ctrl.release_state(self.side, slot, 0.0)
-        self.t_release = slot.t
-        if from_rest or slot.t - t0 > LONG_DWELL * self.program.patterns[slot.pattern].dwell:
-            self.t_split = slot.t - REST_ACCEL
+        t_throw = self.t_release = self.program.throw_time(self.k)
+        if from_rest or t_throw - t0 > LONG_DWELL * self.program.patterns[slot.pattern].dwell:
+            self.t_split = t_throw - REST_ACCEL
             self._rest(t0, self.release[1][2], self.t_split)
             return
         p0, v0, a0 = self.seg.state(t0)
-        self.t_split, bottom = self._bottom_of_scoop(p0, v0, a0, t0, slot.t)
+        self.t_split, bottom = self._bottom_of_scoop(p0, v0, a0, t0, t_throw)
         self.seg = Quintic(t0, self.t_split, p0, v0, a0, *bottom)
         self.ctrl.plan(self.side, self.seg, t0)
 
@@ -189,7 +191,9 @@ class Hand:
 
     def bottom(self, vz):
         """Where a throw of vertical speed vz starts from rest: REST_ACCEL of steady push below the release."""
-        x, y, z = jp.release_point(self.side, self.value if self.throwing else 3)
+        slot = self.program.slot(self.k)
+        p = self.program.patterns[slot.pattern]
+        x, y, z = jp.release_point(p, self.side, slot.arrives, self.value if self.throwing else 3)
         return np.array([x - REST_BACK, y, z - 0.5 * vz * REST_ACCEL])
 
     def _rest(self, t0, vz, until):
@@ -215,9 +219,10 @@ class Hand:
     def _enter_follow(self, t):
         p, v, _ = self.release
         self.ctrl.thrown(self.side, self.ball, self.program.slot(self.k), self.release, self.t_release)
-        end = p + np.array([v[0], v[1], 0.5 * v[2]]) * FOLLOW
+        vz = min(0.0, v[2] - FOLLOW_PULL * FOLLOW)   # slowing faster than the ball, which falls at g
+        end = p + np.array([v[0], v[1], 0.5 * (v[2] + vz)]) * FOLLOW
         self.seg = Quintic(self.t_release, self.t_release + FOLLOW, p, v, self.release[2], end,
-                           np.array([v[0], v[1], 0.0]), np.zeros(3))
+                           np.array([v[0], v[1], vz]), np.zeros(3))
         self.t_end = self.t_release + FOLLOW
         self.ctrl.plan(self.side, self.seg, self.t_release)
         self.t_release = np.inf

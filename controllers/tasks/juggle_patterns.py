@@ -37,17 +37,22 @@ MAX_FLIGHT = 1.6      # s: a 3 m rise; higher throws leave the camera and the ar
 DWELL_RANGE = (0.05, 1.0)
 FLIGHT_RANGE = (0.15, 2.0)
 
-#: lateral offsets from the midline (m, outward positive) and heights (m) by kind of throw
+#: lateral offsets from the midline (m, outward positive) by kind of throw
 X_HANDS = 0.34        # in front of the shoulders, forearms a little above level
-Z_RELEASE = 1.16
-Z_CATCH = 1.20
 GEOMETRY = {
     "cross": {"release": 0.08, "catch": 0.28},
-    "self": {"release": 0.17, "catch": 0.30},
-    "pass": {"release": 0.10, "catch": 0.12},
+    "self": {"release": 0.17, "catch": 0.30},   # a fountain's ball rises inside and falls outside
+    "pass": {"release": 0.06, "catch": 0.10},   # a 1 goes straight across, low
 }
-Z_PASS_CATCH = 1.14   # a pass is caught low, under the high throws
-REST = (0.30, 0.18, 1.08)   # where a hand holding a ball (2) waits: x, lateral, z
+#: heights. The hand turns a ball's fall into the next throw at one steady upward push, the shallowest
+#: scoop the dwell allows; that puts the catch v_c^2 D / (2 (v_c + v_r)) above the bottom of the scoop
+#: and the release v_r^2 D / (2 (v_c + v_r)) above it. So a fast ball is caught high and a slow throw
+#: released low (the shower's left hand catches its 5s high and passes low).
+Z_BOTTOM = 1.0
+Z_TOP = 1.38          # the highest catch or release the arm reaches well
+MIN_SPEED = 0.3       # m/s: the least vertical speed counted
+G = 9.81
+REST = (0.30, 0.18, 1.08)   # where an empty hand waits at the start: x, lateral, z
 
 
 @dataclass(frozen=True)
@@ -73,17 +78,35 @@ def kind(value):
     return "cross" if value % 2 else "self"
 
 
-def release_point(hand, value):
-    """Where hand (0 left, 1 right) releases a throw of `value` (x, y, z in the world)."""
-    side = 1.0 if hand == 0 else -1.0
-    return (X_HANDS, side * GEOMETRY[kind(value)]["release"], Z_RELEASE)
+def speed(p, value):
+    """The vertical speed a throw of `value` leaves the hand with (about g F / 2), 0 for holds."""
+    if value in (None, 0, 2):
+        return 0.0
+    return 0.5 * G * (MIN_PASS if value == 1 else value * p.beat - p.dwell)
 
 
-def catch_point(hand, value):
-    """Where hand catches a ball that arrives from a throw of `value`."""
+def shift(p, value):
+    """How early a 1 is thrown before its beat, so that the pass flies MIN_PASS and the catching hand
+    still has the full dwell (the shower's passing hand runs this much ahead)."""
+    return max(0.0, MIN_PASS + p.dwell - p.beat) if value == 1 else 0.0
+
+
+def _heights(p, arrives, value):
+    vc, vr = max(speed(p, arrives), MIN_SPEED), max(speed(p, value), MIN_SPEED)
+    k = p.dwell / (2 * (vc + vr))
+    return min(Z_BOTTOM + vc * vc * k, Z_TOP), min(Z_BOTTOM + vr * vr * k, Z_TOP)
+
+
+def release_point(p, hand, arrives, value):
+    """Where `hand` (0 left, 1 right) releases a throw of `value`, the ball having come by `arrives`."""
     side = 1.0 if hand == 0 else -1.0
-    z = Z_PASS_CATCH if value == 1 else Z_CATCH
-    return (X_HANDS, side * GEOMETRY[kind(value)]["catch"], z)
+    return (X_HANDS, side * GEOMETRY[kind(value)]["release"], _heights(p, arrives, value)[1])
+
+
+def catch_point(p, hand, arrives, value):
+    """Where `hand` catches a ball arriving from a throw of `arrives`, to throw it on as `value`."""
+    side = 1.0 if hand == 0 else -1.0
+    return (X_HANDS, side * GEOMETRY[kind(arrives)]["catch"], _heights(p, arrives, value)[0])
 
 
 def rest_point(hand):
@@ -91,11 +114,11 @@ def rest_point(hand):
     return (REST[0], side * REST[1], REST[2])
 
 
-def catch_dwell(pattern, value):
-    """The dwell for a ball arriving from a throw of `value`: a pass must fly at least MIN_PASS."""
-    if value == 1:
-        return min(pattern.dwell, pattern.beat - MIN_PASS)
-    return pattern.dwell
+def timeline(p, beats=None):
+    """(throw time, hand, value) of each beat over two periods from beat 0, with the 1s thrown early."""
+    n = len(p.values)
+    beats = beats or 2 * n
+    return [(k * p.beat - shift(p, p.values[k % n]), 1 - k % 2, p.values[k % n]) for k in range(beats)]
 
 
 def resolve(text, dwell=None, flight=None, option="--pattern"):
@@ -130,12 +153,27 @@ def _check_timing(p, user_dwell):
         raise InputError(option, value, f"the dwell is at least as long as the beat allows: {shannon} and leaves the "
                                         f"empty hand {vacant:.3f} s (V); it needs {MIN_VACANT} s, so the dwell must be "
                                         f"under {2 * p.beat - MIN_VACANT:.3f} s")
-    if 1 in p.values and p.beat - MIN_PASS < MIN_DWELL:
-        raise InputError(option, value, f"{shannon}, too short for a 1-throw to fly {MIN_PASS} s and be held "
-                                        f"{MIN_DWELL} s; use a longer flight or dwell")
+    worst = _tightest(p)
+    if worst is not None:
+        raise InputError(option, value, f"{shannon}, but {worst}; use a longer flight or a shorter dwell")
     if p.dwell < MIN_DWELL:
         raise InputError(option, value, f"a dwell of at least {MIN_DWELL} s is needed to stop and throw a ball")
     highest = max(p.values) * p.beat - p.dwell
     if highest > MAX_FLIGHT:
         raise InputError(option, value, f"{shannon}, so the {max(p.values)}s fly {highest:.2f} s; keep them under "
                                         f"{MAX_FLIGHT} s (a lower flight or a shorter dwell)")
+
+
+def _tightest(p):
+    """The first beat where a hand would have to catch before its last throw is away, or None."""
+    tl = timeline(p, 4 * len(p.values) + 2 * siteswap.MAX_THROW)
+    for k, (t, hand, value) in enumerate(tl):
+        if value == 0:
+            continue
+        land = k + value
+        if land < len(tl) and value != 2 and tl[land][0] - p.dwell - t < MIN_PASS - 1e-9:
+            return f"the {value} on beat {k} would fly only {tl[land][0] - p.dwell - t:.3f} s"
+        prev = k - 2
+        if prev >= 0 and tl[prev][2] not in (0, 2) and t - p.dwell - tl[prev][0] < MIN_VACANT - 1e-9:
+            return f"the hand on beat {k} would have {t - p.dwell - tl[prev][0]:.3f} s between throw and catch"
+    return None

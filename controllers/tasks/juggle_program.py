@@ -66,7 +66,7 @@ class Program:
             if land < 0 or value == 0:
                 continue
             # a throw the steady state would make after the start is made before it, a little higher
-            thrown = Slot(-back, min(t0 - back * p.beat, -AIR_START), self.current, value)
+            thrown = Slot(-back, min(t0 - back * p.beat - jp.shift(p, value), -AIR_START), self.current, value)
             target = self.slot(land)
             target.ball, target.arrives = ball, value
             if land in (0, 1):
@@ -132,9 +132,17 @@ class Program:
             self._promise(s, target)
 
     def _promise(self, thrown, target):
+        """The catch a throw aims at: its beat's throw time less the dwell, at the catch height for it."""
         p = self.patterns[thrown.pattern]
-        target.catch_time = target.t - jp.catch_dwell(p, thrown.value)
-        target.catch_point = jp.catch_point(target.hand, thrown.value)
+        target.catch_time = self.throw_time(target.k) - p.dwell
+        target.catch_point = jp.catch_point(p, target.hand, thrown.value, self.peek(target.k))
+
+    def throw_time(self, k):
+        """When beat k's throw leaves the hand (a 1 a little before the beat, see juggle_patterns.shift)."""
+        s = self.slot(k)
+        committed = k < self.committed
+        p = self.patterns[s.pattern if committed else self.current]
+        return s.t - jp.shift(p, s.value if committed else self.peek(k))
 
     def lose(self, ball):
         """A ball that was not caught: the beats still waiting for it stay empty."""

@@ -191,26 +191,37 @@ class JuggleController:
         return pos, throw_velocity(pos + lift, np.array(target.catch_point) + lift, span, self.step_dt), np.zeros(3)
 
     def avoid(self, side, slot, release):
-        """Collision avoidance: 0, or the x shift (twice the ball radius) that clears a ball in the air."""
-        target = self.program.slot(slot.k + slot.value)
+        """Collision avoidance: 0, or the x shift of the release that clears every ball in the air.
+
+        The ballistic equations give the new ball's flight and each free ball's until it is caught; if
+        they pass closer than two radii, the release moves by twice the ball radius in x (the paper's
+        law), forward or back, whichever clears; twice that if neither does."""
         t0 = self.program.throw_time(slot.k)
-        span = target.catch_time - t0
-        taus = np.linspace(0.0, span, 30)
+        taus = np.linspace(0.0, self.program.slot(slot.k + slot.value).catch_time - t0, 30)
+        others = [(self.planned[b], self.rec.catch_due.get(b, np.inf)) for b in range(self.nb)
+                  if b != self.hands[side].ball and self.rec.holder[b] < 0 and b in self.planned]
+        if not others:
+            return 0.0
         lift = np.array([0.0, 0.0, SEAT])
-        mine = flight(release[0] + lift, release[1], taus, self.model.opt.timestep)
-        for other in range(self.nb):
-            if other == self.hands[side].ball or self.rec.holder[other] >= 0 or other not in self.planned:
-                continue
-            t_ref, p, v = self.planned[other]
-            theirs = flight(p, v, t0 + taus - t_ref, self.model.opt.timestep)
-            gap = np.linalg.norm(mine - theirs, axis=1)
-            live = t0 + taus < self.rec.catch_due.get(other, np.inf)
-            if live.any() and gap[live].min() < 2 * BALL_RADIUS + CLEAR:
-                j = int(np.argmin(np.where(live, gap, np.inf)))
-                sign = 1.0 if mine[j, 0] >= theirs[j, 0] else -1.0
-                self.rec.avoided(t0, self.hands[side].ball, other)
-                return sign * 2 * BALL_RADIUS
-        return 0.0
+
+        def clearance(shift):
+            pos, vel, _ = release if not shift else self.release_state(side, slot, shift)
+            mine = flight(pos + lift, vel, taus, self.step_dt)
+            worst = np.inf
+            for (t_ref, p, v), due in others:
+                live = t0 + taus < due
+                if live.any():
+                    gap = np.linalg.norm(mine - flight(p, v, t0 + taus - t_ref, self.step_dt), axis=1)
+                    worst = min(worst, gap[live].min())
+            return worst
+
+        if clearance(0.0) >= 2 * BALL_RADIUS + CLEAR:
+            return 0.0
+        self.rec.avoided(t0, self.hands[side].ball)
+        tries = [k * BALL_RADIUS for k in (2, -2, 4, -4)]
+        scores = [clearance(x) for x in tries]
+        good = [x for x, c in zip(tries, scores) if c >= 2 * BALL_RADIUS + CLEAR]
+        return good[0] if good else tries[int(np.argmax(scores))]
 
     def thrown(self, side, ball, slot, release, t):
         lift = np.array([0.0, 0.0, SEAT])

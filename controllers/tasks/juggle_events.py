@@ -86,9 +86,9 @@ class Recorder:
             return "caught"
         return "missed" if t > t_catch + MISS_AFTER else "waiting"
 
-    def avoided(self, t, ball, other):
+    def avoided(self, t, ball):
         self.avoidances += 1
-        self._event(t, "avoid", ball=int(ball), near=int(other))
+        self._event(t, "avoid", ball=int(ball))
 
     def _event(self, t, kind, **fields):
         self.events.append({"t": round(float(t), 6), "kind": kind, **fields})

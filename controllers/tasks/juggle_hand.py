@@ -31,6 +31,7 @@ REST_VZ = 2.6         # m/s: a typical throw, for the rest point of a ball held 
 REST_BACK = 0.04      # m: the rest point is nearer the body than the release (the low hand reaches less)
 MIN_SPEED = 0.3       # m/s: the least vertical speed counted in sharing the dwell
 LONG_DWELL = 1.3      # x the pattern's dwell: a longer hold rests the ball in between
+MEET_FULL = 0.16      # s: a meet at least this long matches the ball's velocity in full
 NOMINAL_FALL = -2.5   # m/s: the fall assumed for a ball not yet thrown
 
 
@@ -127,6 +128,8 @@ class Hand:
                 return
             if abs(t_c - old[0]) < REPLAN_TOL[0] and max(abs(a - b) for a, b in zip(point, old[1])) < REPLAN_TOL[1]:
                 return
+        # a short meet matches only part of the fall: matching it all would throw the hand up first
+        vel = [v * min(1.0, (t_c - t_from) / MEET_FULL) for v in vel]
         self.target = (t_c, point, vel)
         self.t_catch = t_c
         p0, v0, a0 = self.seg.state(t_from)
@@ -218,7 +221,8 @@ class Hand:
 
     def _enter_follow(self, t):
         p, v, _ = self.release
-        self.ctrl.thrown(self.side, self.ball, self.program.slot(self.k), self.release, self.t_release)
+        if self.ball is not None:
+            self.ctrl.thrown(self.side, self.ball, self.program.slot(self.k), self.release, self.t_release)
         vz = min(0.0, v[2] - FOLLOW_PULL * FOLLOW)   # slowing faster than the ball, which falls at g
         end = p + np.array([v[0], v[1], 0.5 * (v[2] + vz)]) * FOLLOW
         self.seg = Quintic(self.t_release, self.t_release + FOLLOW, p, v, self.release[2], end,

@@ -28,7 +28,7 @@ NAMED = {"cascade": "3", "shower": "51", "fountain": "4440"}
 #: g F D / 8 deep; Juggling Lab's cascade (F 0.59 s, D 0.45 s) would scoop 32 cm, past the arm's reach
 #: at that height, so the dwell ratio here is 0.5 (a 17 cm scoop) at 3.7 throws/s. The shower is faster
 #: so its 5s stay about 1 m high; the fountain's 4s rise 0.5 m.
-TIMING = {"cascade": (0.27, 0.27), "shower": (0.22, 0.18), "fountain": (0.23, 0.26)}
+TIMING = {"cascade": (0.27, 0.27), "shower": (0.22, 0.18), "fountain": (0.24, 0.24)}
 DEFAULT_TIMING = (0.26, 0.26)
 MIN_PASS = 0.12       # s: the shortest 1-throw, long enough for the catching hand to meet it
 MIN_DWELL = 0.08      # s: the hand needs this long to stop a ball and throw it again
@@ -48,7 +48,7 @@ GEOMETRY = {
 #: scoop the dwell allows; that puts the catch v_c^2 D / (2 (v_c + v_r)) above the bottom of the scoop
 #: and the release v_r^2 D / (2 (v_c + v_r)) above it. So a fast ball is caught high and a slow throw
 #: released low (the shower's left hand catches its 5s high and passes low).
-Z_BOTTOM = 1.0
+Z_BOTTOM = 0.97
 Z_TOP = 1.38          # the highest catch or release the arm reaches well
 MIN_SPEED = 0.3       # m/s: the least vertical speed counted
 G = 9.81

@@ -98,9 +98,9 @@ class Program:
             s.value, s.pattern = self._next_value()
             if s.ball is None and s.value:
                 s.value = 0       # its ball was dropped: the beat stays empty
+            self.committed += 1
             if s.value:
                 self._land(s)
-            self.committed += 1
         return self.slots[k].value
 
     def _next_value(self):
@@ -118,7 +118,11 @@ class Program:
             if s is not None and s.ball is not None:
                 mask |= 1 << i
         new = self.patterns[self.pending]
-        throws, phase = siteswap.transition(mask, list(new.values))
+        try:
+            throws, phase = siteswap.transition(mask, list(new.values))
+        except ValueError:          # balls were dropped: the new pattern cannot be reached
+            self.pending = None
+            return
         self.queue = deque((v, self.pending) for v in throws)
         self.transitions.append((t, self.current, self.pending))
         self.current, self.phase, self.pending = self.pending, phase, None

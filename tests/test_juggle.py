@@ -1,0 +1,146 @@
+"""The juggler: the model's contract, a cascade and a fountain that keep going, determinism, bad input."""
+import mujoco
+import numpy as np
+import pytest
+
+from active_motion.controllers.errors import InputError
+from active_motion.controllers.sim import simulate
+from active_motion.controllers.tasks import juggle
+
+from conftest import run_cli
+
+G = 9.81
+
+
+@pytest.fixture(scope="module")
+def cascade():
+    return simulate(juggle.scenario(juggle.Settings(seconds=20.0, pattern="cascade")))
+
+
+@pytest.fixture(scope="module")
+def fountain():
+    return simulate(juggle.scenario(juggle.Settings(seconds=20.0, pattern="fountain")))
+
+
+def kinds(result, kind):
+    return [e for e in result.events if e["kind"] == kind]
+
+
+def test_balls_are_free_unactuated_and_unconstrained():
+    scn = juggle.scenario(juggle.Settings(seconds=1.0))
+    m = scn.model
+    balls = [b for b in range(m.nbody) if m.body(b).name.startswith("ball_")]
+    assert len(balls) == 3
+    for b in balls:
+        assert m.body_jntnum[b] == 1 and m.jnt_type[m.body_jntadr[b]] == mujoco.mjtJoint.mjJNT_FREE
+        joint = m.body_jntadr[b]
+        assert all(m.actuator_trnid[a, 0] != joint for a in range(m.nu))
+        assert m.body_mass[b] == pytest.approx(0.12)
+    assert m.neq == 0
+
+
+def test_the_juggler_has_eleven_links_and_hands_that_open_and_close():
+    scn = juggle.scenario(juggle.Settings(seconds=1.0))
+    m = scn.model
+    bones = scn.rig.characters["Juggler"]
+    assert len(bones) == 11 and len(set(bones)) == 11
+    assert scn.rig.props == ["ball_0", "ball_1", "ball_2"]
+    hinges = [m.joint(j).name for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE]
+    assert len(hinges) == 14
+    assert {"finger_left", "thumb_left", "finger_right", "thumb_right"} <= set(hinges)
+    hand = sum(m.body_mass[m.body(f"{n}_left").id] for n in ("palm", "finger", "thumb"))
+    assert hand == pytest.approx(0.006 * 75.0)
+
+
+def _metrics(result):
+    a = result.trace.arrays()
+    t, bp, hp, holder = a["t"], a["sig_ball_pos"], a["sig_hand_pos"], a["sig_holder"]
+    acc = (bp[2:] - 2 * bp[1:-1] + bp[:-2]) / np.diff(t).mean() ** 2
+    far = np.linalg.norm(bp[1:-1, :, None] - hp[1:-1, None], axis=-1).min(axis=2) > 0.15
+    air = (holder[:-2] < 0) & (holder[1:-1] < 0) & (holder[2:] < 0) & far
+    ballistic = np.mean(np.linalg.norm(acc - [0, 0, -G], axis=-1)[air] < 1.0)
+    return len(kinds(result, "catch")) / (t[-1] - t[0]), ballistic, bp[..., 2].min()
+
+
+def _crossing(result):
+    throws, catches = kinds(result, "throw"), kinds(result, "catch")
+    pairs = []
+    for e in throws:
+        nxt = [c for c in catches if c["ball"] == e["ball"] and c["t"] > e["t"]]
+        if nxt:
+            pairs.append(e["hand"] != min(nxt, key=lambda c: c["t"])["hand"])
+    return np.mean(pairs)
+
+
+def test_a_cascade_keeps_going_without_drops(cascade):
+    rate, ballistic, lowest = _metrics(cascade)
+    assert not kinds(cascade, "drop") and not kinds(cascade, "collision")
+    assert rate >= 1.5
+    assert ballistic >= 0.98
+    assert lowest > 0.7
+
+
+def test_cascade_throws_cross_and_fountain_throws_do_not(cascade, fountain):
+    assert _crossing(cascade) == 1.0
+    assert _crossing(fountain) == 0.0
+    assert not kinds(fountain, "drop")
+    assert _metrics(fountain)[0] >= 1.5
+
+
+def test_hand_states_follow_the_papers_cycle(cascade):
+    names = cascade.meta["states"]["hand_right"]
+    assert names == ["meet", "decelerate", "accelerate", "follow"]
+    s = cascade.trace.arrays()["state_hand_right"]
+    changes = s[1:][s[1:] != s[:-1]]
+    prev = s[0]
+    for cur in changes:
+        assert cur == (prev + 1) % 4
+        prev = cur
+
+
+def test_catches_meet_the_ball_gently(cascade):
+    a = cascade.trace.arrays()
+    t = a["t"]
+    rel = []
+    for e in kinds(cascade, "catch"):
+        k = int(np.searchsorted(t, e["t"]))
+        hand_v = (a["sig_hand_pos"][k + 1, e["hand"]] - a["sig_hand_pos"][k - 1, e["hand"]]) / (t[k + 1] - t[k - 1])
+        rel.append(np.linalg.norm(a["sig_ball_vel"][k - 2, e["ball"]] - hand_v))
+    assert np.median(rel) < 0.6
+
+
+def test_same_seed_same_trace():
+    runs = [simulate(juggle.scenario(juggle.Settings(seconds=2.0, seed=3))).trace.arrays() for _ in range(2)]
+    for key in runs[0]:
+        assert np.array_equal(runs[0][key], runs[1][key]), key
+
+
+@pytest.mark.parametrize("settings, option", [
+    (dict(pattern="432"), "--pattern"),
+    (dict(schedule="cascade:5,juggle:5"), "--schedule"),
+    (dict(pattern="cascade", dwell=0.9, flight=0.3), "--dwell"),
+    (dict(pattern="cascade", schedule="cascade:5"), "--schedule"),
+    (dict(schedule="cascade:5,4:5"), "--schedule"),
+])
+def test_bad_settings_are_refused(settings, option):
+    with pytest.raises(InputError) as e:
+        juggle.Settings(**settings).resolved()
+    assert e.value.option == option
+
+
+def test_cli_refuses_an_invalid_siteswap_and_writes_nothing(tmp_path):
+    out = tmp_path / "t.npz"
+    r = run_cli("bake", "juggle", "--pattern", "432", "--seconds", "1", "--trace", out)
+    assert r.returncode == 2 and "error:" in r.stderr and "432" in r.stderr
+    assert not out.exists()
+
+
+def test_schedule_switches_patterns_with_a_transition_event():
+    scn = juggle.scenario(juggle.Settings(schedule="cascade:3,fountain:4"))
+    result = simulate(scn)
+    moves = kinds(result, "transition")
+    assert [(e["from"], e["to"]) for e in moves] == [("cascade", "fountain")]
+    assert 3.0 <= moves[0]["t"] <= 6.0
+    assert result.meta["patterns"] == ["cascade", "fountain"]
+    pattern = result.trace.arrays()["sig_pattern"]
+    assert pattern[0] == 0 and pattern[-1] == 1

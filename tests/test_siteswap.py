@@ -1,0 +1,84 @@
+"""Siteswaps: the average and permutation rules, landing states, transitions, and the timing checks."""
+import pytest
+
+from active_motion.controllers.errors import InputError
+from active_motion.controllers.tasks import juggle_patterns as jp
+from active_motion.controllers.tasks import siteswap
+
+
+@pytest.mark.parametrize("text, balls", [("3", 3), ("51", 3), ("42", 3), ("531", 3), ("441", 3), ("522", 3),
+                                         ("4440", 3), ("4", 4), ("534", 4), ("5", 5), ("744", 5)])
+def test_valid_siteswaps_and_their_ball_count(text, balls):
+    assert siteswap.balls(siteswap.parse(text)) == balls
+
+
+def test_432_is_refused_because_two_balls_land_together():
+    with pytest.raises(InputError) as e:
+        siteswap.parse("432")
+    assert e.value.option == "--pattern" and e.value.value == "432"
+    assert "land together" in e.value.allowed and "beat 1" in e.value.allowed
+
+
+def test_the_average_rule():
+    with pytest.raises(InputError) as e:
+        siteswap.parse("54")
+    assert "average" in e.value.allowed and "9/2" in e.value.allowed
+
+
+@pytest.mark.parametrize("text, why", [("8", "up to 7"), ("3a", "not a siteswap"), ("", "not a siteswap"),
+                                       ("2", "2 balls"), ("6", "6 balls")])
+def test_other_bad_siteswaps_say_why(text, why):
+    with pytest.raises(InputError) as e:
+        siteswap.parse(text)
+    assert why in e.value.allowed
+
+
+def test_landing_states():
+    assert siteswap.state([3], 0) == 0b111
+    assert siteswap.state([5, 1], 0) == 0b1011     # before the 5: balls land now, next beat and in 3
+    assert siteswap.throw(0b111, 3) == 0b111
+    assert siteswap.throw(0b111, 2) is None        # beat 2 already has a ball
+    assert siteswap.throw(0b110, 0) == 0b11        # an empty beat is a 0
+
+
+@pytest.mark.parametrize("src, dst", [("3", "51"), ("51", "3"), ("3", "4440"), ("4440", "51"), ("441", "531")])
+def test_transitions_reach_the_new_pattern(src, dst):
+    a, b = siteswap.parse(src), siteswap.parse(dst)
+    mask = siteswap.state(a, 0)
+    throws, phase = siteswap.transition(mask, b)
+    for v in throws:
+        mask = siteswap.throw(mask, v)
+        assert mask is not None
+    assert mask == siteswap.state(b, phase)
+    assert len(throws) <= 3
+
+
+def test_named_patterns_resolve_with_their_timing():
+    cascade = jp.resolve("cascade")
+    assert cascade.values == (3,) and cascade.balls == 3
+    assert cascade.flight == pytest.approx(3 * cascade.beat - cascade.dwell)
+    assert jp.resolve("shower").values == (5, 1)
+    assert jp.resolve("fountain").values == (4, 4, 4, 0)
+    assert all(v % 2 == 0 for v in jp.resolve("fountain").values)   # no ball changes hands
+
+
+def test_dwell_and_flight_set_the_beat_by_shannons_theorem():
+    p = jp.resolve("cascade", dwell=0.3, flight=0.6)
+    # (F + D) H = (V + D) N with the hand's cycle V + D two beats
+    vacant = 2 * p.beat - p.dwell
+    assert (p.flight + p.dwell) * 2 == pytest.approx((vacant + p.dwell) * 3)
+    assert p.beat == pytest.approx(0.3)
+
+
+def test_a_dwell_as_long_as_the_beat_allows_is_refused():
+    with pytest.raises(InputError) as e:
+        jp.resolve("cascade", dwell=0.9, flight=0.3)
+    assert e.value.option == "--dwell" and "Shannon" in e.value.allowed
+
+
+def test_a_pass_needs_time_to_fly():
+    p = jp.resolve("shower")
+    times = jp.timeline(p)
+    one = next(k for k, (_, _, v) in enumerate(times) if v == 1)
+    flight = times[one + 1][0] - p.dwell - times[one][0]
+    assert flight >= jp.MIN_PASS - 1e-9

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from ..build import Rig, Shape, add_geom, new_spec, segment_body, set_inertia
+from ..build import Rig, Shape, add_geom, hinge, new_spec, segment_body, set_inertia
 from ..limits import rom, strength
 from ..servo import gains
 
@@ -118,28 +118,16 @@ def _arm(spec, rig, torso, human, side):
     shoulder = np.array([0.0, m * HALF_SHOULDER * h, SHOULDER_HEIGHT * h])
     bones = rig.characters[CHARACTER]
     upper = segment_body(rig, torso, f"upper_arm_{side}", s["upper_arm"], shoulder, (0, 0, -1))
-    _hinge(upper, f"shoulder_flex_{side}", (0, -1, 0), rom("shoulder"))
-    _hinge(upper, f"shoulder_abd_{side}", (m, 0, 0), SHOULDER_ROM["shoulder_abd"])
-    _hinge(upper, f"shoulder_rot_{side}", (0, 0, -m), SHOULDER_ROM["shoulder_rot"])
+    hinge(upper, f"shoulder_flex_{side}", (0, -1, 0), rom("shoulder"))
+    hinge(upper, f"shoulder_abd_{side}", (m, 0, 0), SHOULDER_ROM["shoulder_abd"])
+    hinge(upper, f"shoulder_rot_{side}", (0, 0, -m), SHOULDER_ROM["shoulder_rot"])
     fore = segment_body(rig, upper, f"forearm_{side}", s["forearm"], (0, 0, -s["upper_arm"].length), (0, 0, -1))
-    _hinge(fore, f"elbow_{side}", (0, -1, 0), rom("elbow"))
+    hinge(fore, f"elbow_{side}", (0, -1, 0), rom("elbow"))
     palm = _hand(spec, rig, fore, human, side, s["forearm"].length)
     bones += [upper.name, fore.name, palm.name, f"finger_{side}", f"thumb_{side}"]
     _arm_servos(spec, human, side)
     return ArmGeometry((0.0, -HALF_SHOULDER * h, SHOULDER_HEIGHT * h), s["upper_arm"].length,
                        s["forearm"].length, 0.5 * PALM[0] + 0.005, 0.0)
-
-
-def _hinge(body, name, axis, joint_range, armature=0.002):
-    j = body.add_joint()
-    j.name = name
-    j.type = mujoco.mjtJoint.mjJNT_HINGE
-    j.axis = np.asarray(axis, dtype=float)
-    j.range = np.asarray(joint_range, dtype=float)
-    j.limited = mujoco.mjtLimited.mjLIMITED_TRUE
-    j.solref_limit = np.array([0.004, 1.0])
-    j.armature = armature
-    return j
 
 
 def _hand(spec, rig, fore, human, side, fore_len):
@@ -156,7 +144,7 @@ def _hand(spec, rig, fore, human, side, fore_len):
     palm = fore.add_body()
     palm.name = f"palm_{side}"
     palm.pos = np.array([0.0, 0.0, -fore_len])
-    _hinge(palm, f"wrist_{side}", (0, -1, 0), rom("wrist"))
+    hinge(palm, f"wrist_{side}", (0, -1, 0), rom("wrist"))
     pm = mass * HAND_SPLIT["palm"]
     set_inertia(palm, pm, (-thick / 2, 0, -length / 2), _box_inertia(pm, thick, width, length))
     _solid(rig, palm, Shape("box", (thick / 2, width / 2, length / 2), (-thick / 2, 0, -length / 2)))
@@ -184,7 +172,7 @@ def _paddle(spec, rig, palm, name, pos, axis, along, width, mass):
     dims = np.abs(along) * half + (1 - np.abs(along) - np.abs(axis)) * thick / 2 + np.abs(axis) * width / 2
     set_inertia(body, mass, along * half, _box_inertia(mass, *(2 * dims)))
     _solid(rig, body, Shape("box", tuple(dims), tuple(along * half - np.array([thick / 2, 0, 0])), (0, 0, 1)))
-    _hinge(body, name, axis, FINGER_RANGE, armature=FINGER_ARMATURE)
+    hinge(body, name, axis, FINGER_RANGE, armature=FINGER_ARMATURE)
     a = spec.add_actuator()
     a.name = name
     a.trntype = mujoco.mjtTrn.mjTRN_JOINT

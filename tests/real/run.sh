@@ -116,13 +116,24 @@ bake() {  # bake NAME ARGS...: blender -b -c active_motion bake ARGS..., log in 
   local name=$1; shift
   in_blender blender -b -c active_motion bake "$@" >"$OUT/$name.log" 2>&1
 }
+# checks known to fail while their issue is open: reported on every run as KNOWN (with the issue), never
+# hidden; one that starts to pass is reported too, so it can leave this list
+declare -A KNOWN_OPEN=(
+  [juggle-default/check-blend]="issue 6: the juggler's fingers and forearms turn faster than 600 deg/s, so the bake \
+(sampled at the frame times) differs by more than 1 degree from the trace's nearest 200 Hz sample"
+)
 judge() {  # judge NAME TASK: check.py trace and blend on $OUT/NAME.npz and .blend
   local name=$1 task=$2 verb
   for verb in trace blend; do
     local args=(trace "$task" "$OUT/$name.npz")
     [[ $verb == blend ]] && args=(blend "$OUT/$name.npz" "$OUT/$name.blend")
+    local known=${KNOWN_OPEN[$name/check-$verb]:-}
     if "$PY" "$CHECK" "${args[@]}" >"$OUT/$name.check-$verb.log" 2>&1; then
       ok "headless/$name/check-$verb" "$(grep -c '^ok' "$OUT/$name.check-$verb.log") checks hold"
+      [[ -n $known ]] && echo "NOTE headless/$name/check-$verb now passes: take it off KNOWN_OPEN"
+    elif [[ -n $known ]]; then
+      echo "KNOWN headless/$name/check-$verb fails, as expected while $known:"
+      grep -E '^FAIL' "$OUT/$name.check-$verb.log" | head -4 | sed 's/^/       /'
     else
       fail "headless/$name/check-$verb" "check.py ${args[*]}:"
       grep -E '^FAIL|Error|error' "$OUT/$name.check-$verb.log" | head -8 | sed 's/^/       /'

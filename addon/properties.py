@@ -27,11 +27,6 @@ class SwingSettings(CommonSettings, bpy.types.PropertyGroup):
     variation: FloatProperty(name="Variation", description="Seeded variation of the postures from one pump "
                              "to the next (0 none, 1 most)", default=0.0, min=0.0, max=1.0)
 
-    def core_fields(self):
-        """The core's Settings fields (a plain dict: the core may run in another process)."""
-        return {"seconds": self.seconds, "schedule": self.schedule, "start_angle": self.start_angle,
-                "height": self.height, "mass": self.mass, "variation": self.variation, "seed": self.seed}
-
 
 def _rider(side, default_height=1.28, default_mass=25.8):
     return (FloatProperty(name=f"{side} Height", description=f"The {side.lower()} rider's height in metres",
@@ -54,14 +49,6 @@ class SeesawSettings(CommonSettings, bpy.types.PropertyGroup):
     mass_left: _rider("Left")[1]
     height_right: _rider("Right")[0]
     mass_right: _rider("Right")[1]
-
-    def core_fields(self):
-        out = {"seconds": self.seconds, "extension": self.extension, "seed": self.seed,
-               "height_left": self.height_left, "mass_left": self.mass_left,
-               "height_right": self.height_right, "mass_right": self.mass_right}
-        if self.per_rider:
-            out.update(extension_left=self.extension_left, extension_right=self.extension_right)
-        return out
 
 
 class UnicycleSettings(CommonSettings, bpy.types.PropertyGroup):
@@ -87,14 +74,6 @@ class UnicycleSettings(CommonSettings, bpy.types.PropertyGroup):
     mass: FloatProperty(name="Rider Mass", description="The rider's mass in kg", default=75.0,
                         soft_min=12.0, soft_max=160.0)
 
-    def core_fields(self):
-        out = {"seconds": self.seconds, "max_speed": self.max_speed, "drive": self.drive,
-               "height": self.height, "mass": self.mass, "seed": self.seed}
-        key, value = {"POSITION": ("target_x", self.target_x), "VELOCITY": ("target_speed", self.target_speed),
-                      "SCHEDULE": ("schedule", self.schedule)}[self.mode]
-        out[key] = value
-        return out
-
 
 class JuggleSettings(CommonSettings, bpy.types.PropertyGroup):
     seconds: FloatProperty(name="Seconds", description="Clip length in simulated seconds (0 < S <= 3600)",
@@ -117,15 +96,49 @@ class JuggleSettings(CommonSettings, bpy.types.PropertyGroup):
     mass: FloatProperty(name="Juggler Mass", description="The juggler's mass in kg", default=75.0,
                         soft_min=12.0, soft_max=160.0)
 
-    def core_fields(self):
-        out = {"seconds": self.seconds, "height": self.height, "mass": self.mass, "seed": self.seed}
-        out["pattern" if self.mode == "PATTERN" else "schedule"] = (
-            self.pattern if self.mode == "PATTERN" else self.schedule)
-        if self.use_dwell:
-            out["dwell"] = self.dwell
-        if self.use_flight:
-            out["flight"] = self.flight
-        return out
+
+def _swing_fields(s):
+    return {"seconds": s.seconds, "schedule": s.schedule, "start_angle": s.start_angle,
+            "height": s.height, "mass": s.mass, "variation": s.variation, "seed": s.seed}
+
+
+def _seesaw_fields(s):
+    out = {"seconds": s.seconds, "extension": s.extension, "seed": s.seed,
+           "height_left": s.height_left, "mass_left": s.mass_left,
+           "height_right": s.height_right, "mass_right": s.mass_right}
+    if s.per_rider:
+        out.update(extension_left=s.extension_left, extension_right=s.extension_right)
+    return out
+
+
+def _unicycle_fields(s):
+    out = {"seconds": s.seconds, "max_speed": s.max_speed, "drive": s.drive,
+           "height": s.height, "mass": s.mass, "seed": s.seed}
+    key, value = {"POSITION": ("target_x", s.target_x), "VELOCITY": ("target_speed", s.target_speed),
+                  "SCHEDULE": ("schedule", s.schedule)}[s.mode]
+    out[key] = value
+    return out
+
+
+def _juggle_fields(s):
+    out = {"seconds": s.seconds, "height": s.height, "mass": s.mass, "seed": s.seed}
+    out["pattern" if s.mode == "PATTERN" else "schedule"] = (
+        s.pattern if s.mode == "PATTERN" else s.schedule)
+    if s.use_dwell:
+        out["dwell"] = s.dwell
+    if s.use_flight:
+        out["flight"] = s.flight
+    return out
+
+
+#: task -> the core's Settings fields from its PropertyGroup, as a plain dict (the core may run in another
+#: process). Plain functions, not methods: bpy 4.2's module crashes at exit on a PropertyGroup with methods.
+CORE_FIELDS = {"swing": _swing_fields, "seesaw": _seesaw_fields, "unicycle": _unicycle_fields,
+               "juggle": _juggle_fields}
+
+
+def core_fields(task, settings):
+    return CORE_FIELDS[task](settings)
 
 
 class ActiveMotionSettings(bpy.types.PropertyGroup):

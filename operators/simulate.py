@@ -12,7 +12,7 @@ class SimulateTask:
     task = ""
 
     def _runner(self, context):
-        from ..addon import remote
+        from ..addon import properties, remote
         from ..addon.cli import frame_times_for
         from ..controllers.errors import InputError
 
@@ -20,7 +20,7 @@ class SimulateTask:
         if not 0 < settings.fps <= 1000:
             raise InputError("fps", settings.fps, "frames per second, 0 < F <= 1000")
         self.fps = settings.fps
-        fields = settings.core_fields()
+        fields = properties.core_fields(self.task, settings)
         frames = frame_times_for(settings.seconds, settings.fps)
         if not remote.in_process_ok():
             return remote.SubprocessRunner(self.task, fields, settings.trace_rate, frames, settings.seconds)

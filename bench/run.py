@@ -37,8 +37,9 @@ def task_ratio(task, seconds):
     def controlled():
         sim.Runner(module.scenario(settings), 200.0).run()
 
+    m = copy.deepcopy(raw_model)
+
     def raw():
-        m = copy.deepcopy(raw_model)
         d = mujoco.MjData(m)
         for _ in range(steps):
             mujoco.mj_step(m, d)

@@ -66,6 +66,7 @@ class SwingController:
         self.q = {n: model.jnt_qposadr[model.joint(n).id] for n in ("swing_pivot", "knee", "elbow")}
         self.a = {n: model.actuator(n).id for n in ("knee", "elbow")}
         self.amp = {"front": None, "back": None}
+        self._side, self._reach = None, 0.0   # the side the swing is on, and how far it has gone there
         self.phi_prev = None
         self.obs = {"phi": 0.0, "phidot": 0.0, "t": 0.0, "in_state": 0.0, "command": "pump"}
         self._since = 0.0  # when the current state was entered
@@ -121,26 +122,14 @@ class SwingController:
         return o
 
     def _track_amplitude(self, o):
-        cur = self.machine.current
-        if cur in ("ahead_forward", "ahead_backward") and o["phi"] > 0:
-            self._peak = max(getattr(self, "_peak", 0.0), o["phi"])
-        if cur in ("behind_backward", "behind_forward") and o["phi"] < 0:
-            self._trough = max(getattr(self, "_trough", 0.0), -o["phi"])
-        if cur == "coast":
-            # keep the amplitudes up while coasting, so the anticipation is right when pumping resumes
-            side = "front" if o["phi"] > 0 else "back"
-            if side == "front":
-                self._peak = max(getattr(self, "_peak", 0.0), o["phi"])
-            else:
-                self._trough = max(getattr(self, "_trough", 0.0), -o["phi"])
-            last = getattr(self, "_coast_side", side)
-            if side != last and last == "front":
-                self.amp["front"], self._peak = self._peak, 0.0
-            elif side != last:
-                self.amp["back"], self._trough = self._trough, 0.0
-            self._coast_side = side
-        else:
-            self._coast_side = None
+        """The last amplitude on each side: the farthest the swing went there, kept when it crosses the
+        bottom (coasting included, so the first lean after a coast is timed right)."""
+        side = "front" if o["phi"] > 0 else "back"
+        if side != self._side:
+            if self._side is not None:
+                self.amp[self._side] = self._reach
+            self._side, self._reach = side, 0.0
+        self._reach = max(self._reach, abs(o["phi"]))
 
     def control(self, t):
         self._advance_ramp(t)
@@ -150,10 +139,6 @@ class SwingController:
         new = self.machine.step(o, t)
         if new is None:
             return
-        if before == "ahead_backward" and new.name == "behind_backward":
-            self.amp["front"], self._peak = getattr(self, "_peak", None), 0.0
-        if before == "behind_forward" and new.name == "ahead_forward":
-            self.amp["back"], self._trough = getattr(self, "_trough", None), 0.0
         self._since = t
         if "coast" in (before, new.name):
             self.servos.scale_damping(COAST_DAMPING if new.name == "coast" else 1.0)

@@ -7,17 +7,18 @@ from mathutils import Vector
 
 from .rig import use_nodes
 
-#: task: (the point looked at, camera distance along -y, camera height)
-FRAMING = {"swing": ((0.0, 0.0, 1.35), 7.5, 1.6), "seesaw": ((0.0, 0.0, 0.7), 7.0, 1.4),
-           "juggle": ((0.0, 0.0, 1.3), 4.5, 1.5), "unicycle": ((2.5, 0.0, 0.9), 9.5, 1.3)}
+#: task: (the point looked at, camera distance, camera height, direction from the point to the camera).
+#: The planar tasks move in x-z and are seen from the side; the juggler faces +x and is seen from the front
+FRAMING = {"swing": ((0.0, 0.0, 1.35), 7.5, 1.6, (0, -1)), "seesaw": ((0.0, 0.0, 0.7), 7.0, 1.4, (0, -1)),
+           "juggle": ((0.0, 0.0, 1.3), 4.0, 1.5, (1, 0)), "unicycle": ((2.5, 0.0, 0.9), 9.5, 1.3, (0, -1))}
 
 
 def ensure(scene, task):
     if scene.camera is not None or any(o.type == "CAMERA" for o in scene.objects):
         return
-    target, distance, height = FRAMING.get(task, ((0, 0, 1), 7.0, 1.5))
+    target, distance, height, (dx, dy) = FRAMING.get(task, ((0, 0, 1), 7.0, 1.5, (0, -1)))
     cam = bpy.data.objects.new("AM Camera", bpy.data.cameras.new("AM Camera"))
-    cam.location = Vector((target[0], -distance, height))
+    cam.location = Vector((target[0] + dx * distance, target[1] + dy * distance, height))
     direction = Vector(target) - cam.location
     cam.rotation_euler = direction.to_track_quat("-Z", "Y").to_euler()
     cam.data.lens = 40

@@ -21,9 +21,6 @@ from .juggle_plan import G, Quintic
 STATES = ("meet", "decelerate", "accelerate", "follow")
 FOLLOW = 0.05         # s the hand follows the released ball (the paper's 0.05 s)
 FOLLOW_PULL = 15.0    # m/s^2 the hand slows in z while following: more than g, so the ball lifts off
-#: after a 1 (a slow, low pass) the hand drops away harder: its next catch is high on the other side, and
-#: a hand that only slows stays under the ball it just passed and hits it on the way up (3.8 cm in 0.05 s)
-PASS_PULL = 40.0
 OPEN_LEAD = 0.03      # s before release the fingers open, clear of the ball by the release (the notes: +-30 ms)
 CLOSE_LEAD = 0.02     # s before the catch the fingers start to close (they take ~40 ms to meet the ball)
 STOP_REPLAN = 0.055   # s before the catch the meet stops re-planning (the notes: 50-60 ms)
@@ -226,8 +223,7 @@ class Hand:
         p, v, _ = self.release
         if self.ball is not None:
             self.ctrl.thrown(self.side, self.ball, self.program.slot(self.k), self.release, self.t_release)
-        pull = PASS_PULL if self.value == 1 else FOLLOW_PULL
-        vz = min(0.0, v[2] - pull * FOLLOW)   # slowing faster than the ball, which falls at g
+        vz = min(0.0, v[2] - FOLLOW_PULL * FOLLOW)   # slowing faster than the ball, which falls at g
         end = p + np.array([v[0], v[1], 0.5 * (v[2] + vz)]) * FOLLOW
         self.seg = Quintic(self.t_release, self.t_release + FOLLOW, p, v, self.release[2], end,
                            np.array([v[0], v[1], vz]), np.zeros(3))

@@ -30,7 +30,7 @@ NAMED = {"cascade": "3", "shower": "51", "fountain": "4440"}
 #: so its 5s stay about 1 m high; the fountain's 4s rise 0.5 m.
 TIMING = {"cascade": (0.27, 0.27), "shower": (0.22, 0.18), "fountain": (0.24, 0.24)}
 DEFAULT_TIMING = (0.26, 0.26)
-MIN_PASS = 0.24       # s: the shortest 1-throw, long enough for the catching hand to meet it
+MIN_PASS = 0.12       # s: the shortest 1-throw, long enough for the catching hand to meet it
 MIN_DWELL = 0.08      # s: the hand needs this long to stop a ball and throw it again
 MIN_VACANT = 0.12     # s: the empty hand needs the 0.05 s follow and a short meet
 MAX_FLIGHT = 1.6      # s: a 3 m rise; higher throws leave the camera and the arm's accuracy

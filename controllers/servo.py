@@ -27,12 +27,6 @@ class ServoBank:
     def __init__(self, model, data, names):
         self.model, self.data = model, data
         self.ids = {name: model.actuator(name).id for name in names}
-        self._index = list(self.ids.values())
-        self._kv = -model.actuator_biasprm[self._index, 2].copy()
-
-    def scale_damping(self, factor):
-        """Every servo's kv at `factor` times its designed value (1 restores it)."""
-        self.model.actuator_biasprm[self._index, 2] = -self._kv * factor
 
     def set_gains(self, name, g):
         i = self.ids[name]

@@ -15,6 +15,7 @@ from .errors import InputError, SimulationError
 from .trace import FrameSampler, TraceRecorder, body_names, names
 
 CONTROL, TRACE, FRAME = 1, 2, 4
+SAMPLE = TRACE | FRAME
 #: events between looks at MuJoCo's warning counters (they only grow, so a warning is never missed, only
 #: reported up to this many events late; a diverged state is reset by MuJoCo itself meanwhile)
 WARNING_EVERY = 8
@@ -108,26 +109,35 @@ class Runner:
         return self.step / max(1, self.total)
 
     def advance(self, events=None):
-        """Run up to `events` more events (all when None); return the fraction of the clip done."""
+        """Run up to `events` more events (all when None); return the fraction of the clip done.
+
+        The loop is the per-step cost Python adds to MuJoCo's, so it binds what it calls to locals once.
+        """
         m, d, ctrl = self.scn.model, self.scn.data, self.scn.controller
-        stop = len(self.event_steps) if events is None else min(len(self.event_steps), self.cursor + events)
-        dt = m.opt.timestep
-        while self.cursor < stop:
-            target, flag = self.event_steps[self.cursor], self.event_flags[self.cursor]
-            if target > self.step:
-                mujoco.mj_step(m, d, target - self.step)
-                self.step = target
-                if self.cursor % WARNING_EVERY == 0 or self.cursor == stop - 1:
-                    self._check_warnings()
-            if flag & (TRACE | FRAME):
-                mujoco.mj_kinematics(m, d)  # after mj_step, xpos still holds the previous step's frames
-            if flag & TRACE:
-                self.trace.sample(ctrl.signals)
-            if flag & FRAME:
-                self.frames.at_step(target)
-            if flag & CONTROL:
-                ctrl.control(target * dt)
-            self.cursor += 1
+        steps, flags = self.event_steps, self.event_flags
+        stop = len(steps) if events is None else min(len(steps), self.cursor + events)
+        dt, step, cursor = m.opt.timestep, self.step, self.cursor
+        mj_step, kinematics = mujoco.mj_step, mujoco.mj_kinematics
+        sample, at_frame, control, signals = self.trace.sample, self.frames.at_step, ctrl.control, ctrl.signals
+        try:
+            while cursor < stop:
+                target, flag = steps[cursor], flags[cursor]
+                if target > step:
+                    mj_step(m, d, target - step)
+                    step = target
+                    if cursor % WARNING_EVERY == 0 or cursor == stop - 1:
+                        self._check_warnings()
+                if flag & SAMPLE:
+                    kinematics(m, d)  # after mj_step, xpos still holds the previous step's frames
+                    if flag & TRACE:
+                        sample(signals)
+                    if flag & FRAME:
+                        at_frame(target)
+                if flag & CONTROL:
+                    control(target * dt)
+                cursor += 1
+        finally:
+            self.step, self.cursor = step, cursor
         return self.fraction
 
     def _check_warnings(self):

@@ -36,6 +36,22 @@ def command_at(schedule, t):
     return schedule[-1][0]
 
 
+class Commands:
+    """`command_at` for times that only grow (a simulation's ticks): each look-up costs a comparison."""
+
+    def __init__(self, schedule):
+        self.schedule, self.index, end = schedule, 0, 0.0
+        self.ends = []
+        for _, seconds in schedule:
+            end += seconds
+            self.ends.append(end - 1e-12)
+
+    def at(self, t):
+        while self.index < len(self.ends) - 1 and t >= self.ends[self.index]:
+            self.index += 1
+        return self.schedule[self.index][0]
+
+
 def to_text(schedule):
     return ",".join(f"{n}:{s:g}" for n, s in schedule)
 

@@ -4,16 +4,18 @@ Moving forward (behind and ahead of the pivot) the child leans back and extends 
 the arms pull the body toward the lower rod and the legs bend. The states behind-forward and
 ahead-backward share the laws of their neighbours and only stop false transitions near the bottom.
 The swing's phase is read from the line between the pivot and the whole system's centre of mass, a clean
-signal (the top rod whips against the lower rod). Each lean is started a little before the extreme,
-once the angle passes `ANTICIPATE` of the last amplitude on that side; no state is left for an extreme
-within `MIN_DWELL` of entering it, nor within `START_DWELL` of the release. Coasting holds the last pose,
-and pumping resumes at once in the phase the swing is in.
+signal (the top rod whips against the lower rod). Each lean starts once the swing has climbed past
+`ANTICIPATE` of the last amplitude on that side and, being slow, lands at the extreme; no state is left
+for an extreme within `MIN_DWELL` of entering it, nor within `START_DWELL` of the release. Coasting settles into the middle of
+the two postures and holds it; pumping resumes at once in the phase the swing is in.
 """
+import math
+
 import numpy as np
 
 from ..fsm import Machine, State, Transition
 from ..servo import ServoBank
-from .schedule import command_at
+from .schedule import Commands, command_at
 
 #: start the next lean once the swing has climbed past this fraction of the last amplitude on that side.
 #: The notes switched at 0.9-0.95 with stepped set points; here a lean takes 0.55-0.8 s (see RAMP), about
@@ -35,9 +37,8 @@ JOINT_RAMP = {"hip": 0.8, "knee": 0.8, "ankle": 0.8}
 #: the first move, from the release pose, is slower still, for every joint: the body starts from rest and
 #: the whole swing answers it (a fast first move whips the legs and flips the hand about the wrist)
 START_RAMP = 1.0
-#: a coasting child holds still: the servos' damping is raised while coasting, so the body's whip about
-#: the rope pivot does not trade energy with the swing (a held pose must not pump)
-COAST_DAMPING = 1.0
+#: seconds to settle into the coasting pose (slowly, so settling neither pumps nor brakes)
+COAST_RAMP = 1.5
 POSTURES_DEG = {
     # joint set points in degrees, flexion positive; the shoulder is solved so the hands reach the rope.
     # Wide but inside the range of motion (limits.ROM_DEG): lying back with the legs stretched up and the
@@ -58,11 +59,12 @@ class SwingController:
 
     def __init__(self, model, data, schedule, postures, rng, variation=0.0, control_dt=0.01):
         self.model, self.data, self.schedule = model, data, schedule
+        self.commands = Commands(schedule)
         self.postures, self.rng, self.variation, self.dt = postures, rng, variation, control_dt
         self.servos = ServoBank(model, data, list(postures["lean_back"]))
-        self._ids = np.array(list(self.servos.ids.values()))
-        self._ramp = None  # (start time, set points at the start, target set points)
-        self.pivot = data.body("frame").xpos
+        self._ramp = None  # [(actuator id, set point at the start, target, seconds)] while moving
+        self._ramp_start = 0.0
+        self.pivot = data.body("frame").xpos[[0, 2]].tolist()   # the frame is fixed: its pivot never moves
         self.q = {n: model.jnt_qposadr[model.joint(n).id] for n in ("swing_pivot", "knee", "elbow")}
         self.a = {n: model.actuator(n).id for n in ("knee", "elbow")}
         self.amp = {"front": None, "back": None}
@@ -110,14 +112,12 @@ class SwingController:
         self._apply(self.machine.state)
 
     def _observe(self, t):
-        d = self.data
-        com = d.subtree_com[1]  # the frame's subtree: rods and child
-        rel = com - self.pivot
-        phi = float(np.arctan2(rel[0], -rel[2]))
+        cx, _, cz = self.data.subtree_com[1].tolist()  # the frame's subtree: rods and child
+        phi = math.atan2(cx - self.pivot[0], self.pivot[1] - cz)
         phidot = 0.0 if self.phi_prev is None else (phi - self.phi_prev) / self.dt
         self.phi_prev = phi
         o = self.obs
-        o["phi"], o["phidot"], o["command"] = phi, phidot, command_at(self.schedule, t)
+        o["phi"], o["phidot"], o["command"] = phi, phidot, self.commands.at(t)
         o["t"], o["in_state"] = t, t - self._since
         return o
 
@@ -140,12 +140,18 @@ class SwingController:
         if new is None:
             return
         self._since = t
-        if "coast" in (before, new.name):
-            self.servos.scale_damping(COAST_DAMPING if new.name == "coast" else 1.0)
         if new.name == "coast":
-            self._ramp = None  # hold the pose where it is: finishing a lean would pump
+            self._coast(t)
         self.events.append({"t": round(t, 6), "kind": "state", "machine": "pump", "from": before, "to": new.name})
         self._apply(new, t)
+
+    def _coast(self, t):
+        """Settle into the middle of the two postures and hold it: the swing then hangs where it hangs on
+        average while pumping, so resuming does not shift the middle of its oscillation."""
+        mid = {k: 0.5 * (self.postures["lean_back"][k] + self.postures["pull_in"][k]) for k in self.servos.ids}
+        ctrl = self.data.ctrl
+        self._ramp = [(i, float(ctrl[i]), mid[name], COAST_RAMP) for name, i in self.servos.ids.items()]
+        self._ramp_start = t
 
     def _apply(self, state, t=0.0):
         if state.law is None:
@@ -154,22 +160,26 @@ class SwingController:
         if self.variation > 0:
             jitter = self.rng.normal(0.0, np.radians(3.0) * self.variation, len(target))
             target = {k: v + j for (k, v), j in zip(target.items(), jitter)}
-        goal = np.array([target[name] for name in self.servos.ids])
-        if t < START_DWELL:
-            duration = np.full(len(goal), START_RAMP)
-        else:
-            duration = np.array([JOINT_RAMP.get(name, RAMP) for name in self.servos.ids])
-        self._ramp = (t, duration, self.data.ctrl[self._ids].copy(), goal)
+        ctrl = self.data.ctrl
+        self._ramp = [(i, float(ctrl[i]), float(target[name]),
+                       START_RAMP if t < START_DWELL else JOINT_RAMP.get(name, RAMP))
+                      for name, i in self.servos.ids.items()]
+        self._ramp_start = t
         self._advance_ramp(t)
 
     def _advance_ramp(self, t):
-        """Move the set points along the minimum-jerk path s^3 (10 - 15 s + 6 s^2) toward the posture."""
+        """Move the set points along the minimum-jerk path s^3 (10 - 15 s + 6 s^2) toward the posture.
+
+        Plain floats, joint by joint: on seven numbers this is cheaper than numpy's per-call cost, and it
+        runs at every control tick."""
         if self._ramp is None:
             return
-        t0, duration, begin, goal = self._ramp
-        s = np.clip((t - t0) / duration, 0.0, 1.0)
-        self.data.ctrl[self._ids] = begin + (goal - begin) * (s ** 3 * (10.0 - 15.0 * s + 6.0 * s * s))
-        if s.min() >= 1.0:
+        ctrl, elapsed, done = self.data.ctrl, t - self._ramp_start, True
+        for i, begin, goal, duration in self._ramp:
+            s = min(1.0, max(0.0, elapsed / duration))
+            ctrl[i] = begin + (goal - begin) * (s * s * s * (10.0 - 15.0 * s + 6.0 * s * s))
+            done = done and s >= 1.0
+        if done:
             self._ramp = None
 
     derived_signals = ("sig_swing_angle", "sig_knee", "sig_knee_desired", "sig_elbow", "sig_elbow_desired",

@@ -86,9 +86,6 @@ class SeesawController:
         self.riders = [Rider(model, data, p, postures[p], springs[p], extensions[p], self.events) for p in ("L", "R")]
         self.machines = [r.machine for r in self.riders]
         self.plank = int(model.jnt_qposadr[model.joint("plank_pivot").id])
-        self.qpos, self.sensordata = data.qpos, data.sensordata   # views into MjData, read every sample
-        self._contact, self._knee = np.zeros(2), np.zeros(2)
-        self._signals = {"sig_plank_angle": 0.0, "sig_contact": self._contact, "sig_knee": self._knee}
 
     def start(self):
         for r in self.riders:
@@ -98,11 +95,15 @@ class SeesawController:
         for r in self.riders:
             r.control(t)
 
+    derived_signals = tuple(signal_shapes)
+
     def signals(self):
-        """The current signals, in arrays reused from sample to sample (the recorder copies them)."""
-        q, out = self.qpos, self._signals
-        for i, r in enumerate(self.riders):
-            self._contact[i] = self.sensordata[r.touch] > TOUCH_FORCE
-            self._knee[i] = q[r.knee_q]
-        out["sig_plank_angle"] = q[self.plank]
-        return out
+        return {}
+
+    def derive(self, arrays):
+        """The contract's signals from the recorded state and touch sensors, after the run (cheaper than
+        at every sample): the plank's angle, each foot on the ground, each knee."""
+        qpos, touch = arrays["qpos"], arrays["sensordata"]
+        return {"sig_plank_angle": qpos[:, self.plank],
+                "sig_contact": np.stack([touch[:, r.touch] > TOUCH_FORCE for r in self.riders], axis=1).astype(float),
+                "sig_knee": np.stack([qpos[:, r.knee_q] for r in self.riders], axis=1)}

@@ -45,7 +45,7 @@ class ACTIVE_MOTION_PT_seesaw(TaskPanel, bpy.types.Panel):
     bl_idname = "ACTIVE_MOTION_PT_seesaw"
     task = "seesaw"
     fields = ("extension", "per_rider", "extension_left", "extension_right", "seconds", "fps",
-              "height_left", "mass_left", "height_right", "mass_right", "seed")
+              "height_left", "mass_left", "height_right", "mass_right", "variation", "seed")
 
     def shown(self, settings, name):
         return settings.per_rider or name not in ("extension_left", "extension_right")

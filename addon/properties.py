@@ -45,6 +45,8 @@ class SeesawSettings(CommonSettings, bpy.types.PropertyGroup):
                                   description="Knee extension of the left rider")
     extension_right: FloatProperty(name="Right Extension", default=0.5, min=0.0, max=1.0,
                                    description="Knee extension of the right rider")
+    variation: FloatProperty(name="Variation", description="Seeded variation of each push, so no two "
+                             "bounces are alike (0 none, 1 most)", default=0.0, min=0.0, max=1.0)
     height_left: _rider("Left")[0]
     mass_left: _rider("Left")[1]
     height_right: _rider("Right")[0]
@@ -103,7 +105,7 @@ def _swing_fields(s):
 
 
 def _seesaw_fields(s):
-    out = {"seconds": s.seconds, "extension": s.extension, "seed": s.seed,
+    out = {"seconds": s.seconds, "extension": s.extension, "variation": s.variation, "seed": s.seed,
            "height_left": s.height_left, "mass_left": s.mass_left,
            "height_right": s.height_right, "mass_right": s.mass_right}
     if s.per_rider:

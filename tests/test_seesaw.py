@@ -180,7 +180,8 @@ def test_params_record_every_resolved_setting():
     scn = seesaw.scenario(seesaw.Settings(seconds=2.0, extension=0.4, extension_right=0.7))
     meta = sim.Runner(scn).run().meta
     assert meta["params"] == {"seconds": 2.0, "extension": 0.4, "extension_left": 0.4, "extension_right": 0.7,
-                              "height_left": 1.28, "mass_left": 25.8, "height_right": 1.28, "mass_right": 25.8}
+                              "height_left": 1.28, "mass_left": 25.8, "height_right": 1.28, "mass_right": 25.8,
+                              "variation": 0.0}
     assert meta["states"] == {"rider_left": list(ORDER), "rider_right": list(ORDER)}
     json.dumps(meta)
 
@@ -218,3 +219,14 @@ def test_same_seed_same_trace():
     first, second = (sim.simulate(scenario()).trace.arrays() for _ in range(2))
     for key in first:
         assert np.array_equal(first[key], second[key]), key
+
+
+def test_variation_makes_bounces_differ_but_stay_steady():
+    """The paper's discussion: perfectly repeated motion looks robot-like; seeded variation of each push."""
+    plain = sim.simulate(seesaw.scenario(seesaw.Settings(seconds=30.0))).trace.arrays()
+    varied = sim.simulate(seesaw.scenario(seesaw.Settings(seconds=30.0, variation=1.0, seed=5))).trace.arrays()
+    assert not np.array_equal(plain["sig_plank_angle"], varied["sig_plank_angle"])
+    late = varied["t"] > 10
+    assert np.abs(varied["sig_plank_angle"][late]).max() > np.radians(5)
+    again = sim.simulate(seesaw.scenario(seesaw.Settings(seconds=30.0, variation=1.0, seed=5))).trace.arrays()
+    assert np.array_equal(varied["sig_plank_angle"], again["sig_plank_angle"])

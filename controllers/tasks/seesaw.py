@@ -56,6 +56,7 @@ class Settings:
     mass_left: float = 25.8
     height_right: float = 1.28
     mass_right: float = 25.8
+    variation: float = 0.0
     seed: int = 0
 
     def resolved(self):
@@ -68,8 +69,10 @@ class Settings:
             per_rider[side] = ext if value is None else check_range(
                 f"--extension-{side}", value, 0, 1, "the knee extension (0 none, 1 full)")
             check_rider(side, getattr(self, f"height_{side}"), getattr(self, f"mass_{side}"))
+        variation = check_range("--variation", self.variation, 0, 1, "a number from 0 (none) to 1")
         return Settings(float(self.seconds), ext, per_rider["left"], per_rider["right"], float(self.height_left),
-                        float(self.mass_left), float(self.height_right), float(self.mass_right), int(self.seed))
+                        float(self.mass_left), float(self.height_right), float(self.mass_right), variation,
+                        int(self.seed))
 
 
 def check_rider(side, height, mass):
@@ -93,6 +96,7 @@ OPTIONS = [
     ("--mass-left", "mass_left", float, "the left rider's mass in kg (default 25.8)"),
     ("--height-right", "height_right", float, "the right rider's height in metres (default 1.28)"),
     ("--mass-right", "mass_right", float, "the right rider's mass in kg (default 25.8)"),
+    ("--variation", "variation", float, "0..1: seeded variation of each push, so no two bounces are alike"),
 ]
 
 
@@ -103,13 +107,14 @@ def scenario(settings):
     postures = {p: solve_posture(model, data, p) for p in riders}
     springs = {p: knee_spring(riders[p], abs(model.body(f"{p}_pelvis").pos[0])) for p in riders}
     extensions = {"L": s.extension_left, "R": s.extension_right}
-    ctrl = SeesawController(model, data, postures, springs, extensions)
+    ctrl = SeesawController(model, data, postures, springs, extensions,
+                            np.random.default_rng(s.seed), s.variation)
     first = "R" if s.extension_right > s.extension_left else "L"   # the harder pusher starts down
     pose(model, data, postures, model_.SIDES[first] * START_TILT)
     ctrl.start()
     params = {"seconds": s.seconds, "extension": s.extension, "extension_left": s.extension_left,
               "extension_right": s.extension_right, "height_left": s.height_left, "mass_left": s.mass_left,
-              "height_right": s.height_right, "mass_right": s.mass_right}
+              "height_right": s.height_right, "mass_right": s.mass_right, "variation": s.variation}
     return Scenario("seesaw", params, spec, model, data, ctrl, CONTROL_DT, s.seconds, s.seed, rig)
 
 

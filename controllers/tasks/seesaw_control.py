@@ -20,13 +20,16 @@ TOUCH_FORCE = 1.0
 KNEE_TURN = 0.05
 #: rad: how far extension = 1 moves the knee spring's rest angle (toward straight)
 KNEE_STROKE = np.radians(60.0)
+#: the spread of one push's extension at --variation 1 (a standard deviation, in extension units)
+PUSH_SPREAD = 0.1
 
 
 class Rider:
     """One rider's machine and the servos it drives; `prefix` is "L" or "R"."""
 
-    def __init__(self, model, data, prefix, posture, spring, extension, events):
+    def __init__(self, model, data, prefix, posture, spring, extension, events, rng=None, variation=0.0):
         self.prefix, self.data, self.posture, self.extension, self.events = prefix, data, posture, extension, events
+        self.rng, self.variation = rng, variation
         self.spring = spring
         self.sensordata, self.qvel = data.sensordata, data.qvel   # views into MjData, read every tick
         names = [f"{prefix}_{j}" for j in posture]
@@ -71,7 +74,13 @@ class Rider:
             return
         self.servos.set_gains(knee, self.spring)
         if law == "extension":
-            self.servos.set_point(knee, self.posture["knee"] - self.extension * KNEE_STROKE)
+            self.servos.set_point(knee, self.posture["knee"] - self.push() * KNEE_STROKE)
+
+    def push(self):
+        """This push's extension: the rider's own, varied from push to push when asked (seeded)."""
+        if self.variation <= 0:
+            return self.extension
+        return float(np.clip(self.rng.normal(self.extension, PUSH_SPREAD * self.variation), 0.0, 1.0))
 
 
 class SeesawController:
@@ -79,11 +88,12 @@ class SeesawController:
 
     signal_shapes = {"sig_plank_angle": (), "sig_contact": (2,), "sig_knee": (2,)}
 
-    def __init__(self, model, data, postures, springs, extensions):
+    def __init__(self, model, data, postures, springs, extensions, rng=None, variation=0.0):
         """`postures`, `springs` and `extensions` are keyed by rider prefix, "L" then "R"."""
         self.data = data
         self.events = []
-        self.riders = [Rider(model, data, p, postures[p], springs[p], extensions[p], self.events) for p in ("L", "R")]
+        self.riders = [Rider(model, data, p, postures[p], springs[p], extensions[p], self.events, rng, variation)
+                       for p in ("L", "R")]
         self.machines = [r.machine for r in self.riders]
         self.plank = int(model.jnt_qposadr[model.joint("plank_pivot").id])
 

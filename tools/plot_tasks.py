@@ -5,7 +5,6 @@
     .venv/bin/python tools/plot_tasks.py juggle out/fig9 out/juggle_fig9.png   (cascade/shower/fountain.npz)
 (matplotlib is a development dependency only)
 """
-import json
 import os
 import sys
 

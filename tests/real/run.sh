@@ -52,6 +52,26 @@ not_run() {  # the parts that cannot run after $1 failed, each named as failed
   for p in "$@"; do fail "$p" "not run: $why"; done
 }
 
+# real-blender bind-mounts this checkout, /dev and /proc into its chroot for each command and unmounts
+# them when the command ends; an unmount that finds them busy (a window's processes still closing) is
+# skipped silently by the tool, and such leftovers pile up and can point at a checkout that is gone.
+# So this run starts and ends with none left (lazily unmounted: one run at a time uses the chroot).
+CHROOT=${REAL_BLENDER_ROOT:-${XDG_CACHE_HOME:-$HOME/.cache}/real-blender/trixie}
+unmount_leftovers() {
+  local p n
+  for p in work dev proc; do
+    n=0
+    while mountpoint -q "$CHROOT/$p" 2>/dev/null && ((n < 100)); do
+      umount -l "$CHROOT/$p" 2>/dev/null || break
+      n=$((n + 1))
+    done
+    ((n)) && echo "     (unmounted $n leftover mount(s) on $CHROOT/$p)"
+  done
+  return 0
+}
+unmount_leftovers
+trap unmount_leftovers EXIT
+
 rm -rf "$OUT" "$SHOTS"
 mkdir -p "$OUT" "$SHOTS"
 

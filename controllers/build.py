@@ -159,6 +159,23 @@ def chain_inertia(segments):
     return total
 
 
+def soft_grip(spec, name, palm, handle):
+    """A hand held to a handle: MuJoCo's soft `connect` between two sites.
+
+    A soft equality is an implicit spring and damper along each axis (solref 0.01 s, damping ratio 1): the
+    paper's pair of orthogonal springs and dampers, and, being implicit, stable at the 1 ms step where an
+    explicit spring of that stiffness computed in Python would need a smaller step and a call every step.
+    """
+    eq = spec.add_equality()
+    eq.name = name
+    eq.type = mujoco.mjtEq.mjEQ_CONNECT
+    eq.objtype = mujoco.mjtObj.mjOBJ_SITE
+    eq.name1, eq.name2 = palm, handle
+    eq.solref = np.array([0.01, 1.0])
+    eq.solimp = np.array([0.95, 0.99, 0.001, 0.5, 2.0])
+    return eq
+
+
 def compile_exact(spec):
     """The model compiled from the MJCF text that the trace will carry, so the two agree to the last digit.
 

@@ -29,7 +29,8 @@ from dataclasses import replace
 import mujoco
 import numpy as np
 
-from ..build import Rig, Shape, Y_BACK, Y_FWD, add_geom, hinge, joint_servo, new_spec, segment_body, set_inertia
+from ..build import (Rig, Shape, Y_BACK, Y_FWD, add_geom, hinge, joint_servo, new_spec, segment_body,
+                     set_inertia, soft_grip)
 from ..limits import rom
 
 PLANK_LENGTH = 3.05       # m, a 10 ft plank (physics_facts section 4, plan Q4)
@@ -97,7 +98,7 @@ def build(riders, seats=None):
     gains = {}
     for prefix, human in riders.items():
         gains[prefix] = _rider(spec, rig, plank, human, prefix, seats[prefix])
-        _grip(spec, prefix)
+        soft_grip(spec, f"{prefix}_grip", f"{prefix}_palm", f"{prefix}_handle")
         _touch_sensor(spec, prefix)
     return spec, rig, gains
 
@@ -234,15 +235,3 @@ def _touch_sensor(spec, prefix):
     sensor.type = mujoco.mjtSensor.mjSENS_TOUCH
     sensor.objtype = mujoco.mjtObj.mjOBJ_SITE
     sensor.objname = f"{prefix}_sole"
-
-
-def _grip(spec, prefix):
-    """The palm held to its handle by the soft connect (see the module's docstring)."""
-    eq = spec.add_equality()
-    eq.name = f"{prefix}_grip"
-    eq.type = mujoco.mjtEq.mjEQ_CONNECT
-    eq.objtype = mujoco.mjtObj.mjOBJ_SITE
-    eq.name1 = f"{prefix}_palm"
-    eq.name2 = f"{prefix}_handle"
-    eq.solref = np.array([0.01, 1.0])
-    eq.solimp = np.array([0.95, 0.99, 0.001, 0.5, 2.0])

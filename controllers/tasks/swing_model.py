@@ -6,16 +6,14 @@ joins the lower rod; the seat at the lower rod's end carries the child's pelvis 
 waist, hip, knee and ankle, all about y (the model moves in the x-z plane); each drawn limb stands for the
 pair, with twice one limb's mass, inertia and strength.
 
-The grip is MuJoCo's soft `connect` equality between the palm and the rope pivot. A soft equality is an
-implicit spring and damper along each axis (solref 0.01 s, damping ratio 1), the paper's "pair of
-orthogonal springs and dampers", and being implicit it is stable at the 1 ms step where an explicit
-spring of that stiffness computed in Python would need a smaller step and a Python call every step.
+The grip, the paper's "pair of orthogonal springs and dampers", is `build.soft_grip` between the palm and
+the rope pivot (a soft connect equality: why, there).
 """
-import mujoco
 import numpy as np
 
 from .. import bodies
-from ..build import Rig, Shape, Y_BACK, Y_FWD, add_geom, hinge, joint_servo, new_spec, segment_body, set_inertia
+from ..build import (Rig, Shape, Y_BACK, Y_FWD, add_geom, hinge, joint_servo, new_spec, segment_body,
+                     set_inertia, soft_grip)
 
 PIVOT_HEIGHT = 2.6
 ROPE = 2.0            # pivot to seat, physics_facts section 3 (2.0-2.5 m typical)
@@ -54,7 +52,7 @@ def build(human):
     grip = GRIP_PER_HEIGHT * human.height
     lower = _rods(spec, rig, grip)
     gains = _child(spec, rig, lower, human, grip)
-    _grip(spec)
+    soft_grip(spec, "grip", "palm", "rope_grip")
     return spec, rig, gains
 
 
@@ -127,15 +125,6 @@ def _child(spec, rig, lower, human, grip):
     return gains
 
 
-def _grip(spec):
-    eq = spec.add_equality()
-    eq.name = "grip"
-    eq.type = mujoco.mjtEq.mjEQ_CONNECT
-    eq.objtype = mujoco.mjtObj.mjOBJ_SITE
-    eq.name1 = "palm"
-    eq.name2 = "rope_grip"
-    eq.solref = np.array([0.01, 1.0])
-    eq.solimp = np.array([0.95, 0.99, 0.001, 0.5, 2.0])
 
 
 def default_child():

@@ -84,18 +84,20 @@ class Body:
         return self.segments[name]
 
 
-def check_human(height, mass, what="rider"):
+def check_human(height, mass, height_option="--height", mass_option="--mass"):
+    """InputError, naming the task's own option, unless `height` (m) and `mass` (kg) are a human's."""
     from .errors import InputError
 
+    for option, value in ((height_option, height), (mass_option, mass)):
+        if not isinstance(value, (int, float)):
+            raise InputError(option, value, "a number")
     if not (np.isfinite(height) and HUMAN_HEIGHT[0] <= height <= HUMAN_HEIGHT[1]):
-        raise InputError(f"--{what}-height" if what != "body" else "height", height,
-                         f"a human height is {HUMAN_HEIGHT[0]} to {HUMAN_HEIGHT[1]} m")
+        raise InputError(height_option, height, f"a human height is {HUMAN_HEIGHT[0]} to {HUMAN_HEIGHT[1]} m")
     if not (np.isfinite(mass) and HUMAN_MASS[0] <= mass <= HUMAN_MASS[1]):
-        raise InputError(f"--{what}-mass" if what != "body" else "mass", mass,
-                         f"a human mass is {HUMAN_MASS[0]} to {HUMAN_MASS[1]} kg")
+        raise InputError(mass_option, mass, f"a human mass is {HUMAN_MASS[0]} to {HUMAN_MASS[1]} kg")
     bmi = mass / height ** 2
     if not 9.0 <= bmi <= 60.0:
-        raise InputError(f"--{what}-mass", mass, f"{mass} kg at {height} m is outside human build (BMI 9 to 60)")
+        raise InputError(mass_option, mass, f"{mass} kg at {height} m is outside human build (BMI 9 to 60)")
 
 
 def build_body(height, mass, child=False):

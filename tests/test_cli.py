@@ -78,3 +78,11 @@ def test_diverging_simulation_exits_3(tmp_path, monkeypatch):
     trace = tmp_path / "t.npz"
     assert cli.main(["bake", "swing", "--seconds", "1", "--trace", str(trace)]) == 3
     assert not trace.exists()
+
+
+@pytest.mark.parametrize("task,args,option", [("swing", ["--height", "3"], "--height"),
+                                              ("unicycle", ["--mass", "500"], "--mass")])
+def test_a_body_out_of_human_range_names_the_tasks_own_option(tmp_path, task, args, option):
+    r = run_cli("bake", task, *args, "--trace", tmp_path / "t.npz")
+    assert r.returncode == 2 and f"error: {option}:" in r.stderr
+    assert not os.listdir(tmp_path)

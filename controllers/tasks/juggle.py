@@ -47,7 +47,7 @@ class Settings:
         else:
             seconds = sum(s for _, s in plan) if plan else DEFAULT_SECONDS
         check_seconds(seconds)
-        bodies.check_human(self.height, self.mass, "body")
+        bodies.check_human(self.height, self.mass)
         return Settings(float(seconds), None if pattern is None else str(pattern).strip().lower(),
                         self.schedule and ",".join(f"{p.name}:{s:g}" for p, s in plan), self.dwell, self.flight,
                         float(self.height), float(self.mass), int(self.seed))

@@ -76,15 +76,8 @@ class Settings:
 
 
 def check_rider(side, height, mass):
-    """bodies.check_human, with the message naming this task's options."""
-    for option, value in ((f"--height-{side}", height), (f"--mass-{side}", mass)):
-        if not isinstance(value, (int, float)):
-            raise InputError(option, value, "a number")
-    try:
-        bodies.check_human(height, mass, side)
-    except InputError as e:
-        option = f"--height-{side}" if e.option.endswith("height") else f"--mass-{side}"
-        raise InputError(option, e.value, e.allowed) from None
+    """bodies.check_human, naming this rider's options."""
+    bodies.check_human(height, mass, f"--height-{side}", f"--mass-{side}")
 
 
 OPTIONS = [

@@ -37,7 +37,7 @@ class Settings:
         plan = sched.fitted(plan, seconds)  # recorded as run: cut at the clip's end, or the last one held
         if not (math.isfinite(self.start_angle) and -80 < self.start_angle < 80):
             raise InputError("--start-angle", self.start_angle, "degrees strictly between -80 and 80")
-        bodies.check_human(self.height, self.mass, "child")
+        bodies.check_human(self.height, self.mass)
         check_range("--variation", self.variation, 0, 1, "a number from 0 (none) to 1")
         return Settings(seconds, sched.to_text(plan), float(self.start_angle), float(self.height),
                         float(self.mass), float(self.variation), int(self.seed))

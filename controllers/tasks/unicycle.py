@@ -122,10 +122,7 @@ def to_text(plan):
 
 
 def check_rider(height, mass):
-    try:
-        bodies.check_human(height, mass, "rider")
-    except InputError as e:   # name the options as this task spells them
-        raise InputError(e.option.replace("--rider-", "--"), e.value, e.allowed) from None
+    bodies.check_human(height, mass)
 
 
 def scenario(settings):

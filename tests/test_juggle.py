@@ -87,6 +87,24 @@ def test_cascade_throws_cross_and_fountain_throws_do_not(cascade, fountain):
     assert _metrics(fountain)[0] >= 1.5
 
 
+def test_a_shower_keeps_going_one_hand_high_every_throw_crossing():
+    shower = simulate(juggle.scenario(juggle.Settings(seconds=20.0, pattern="shower")))
+    rate, ballistic, lowest = _metrics(shower)
+    assert not kinds(shower, "drop") and not kinds(shower, "collision")
+    assert rate >= 1.5 and ballistic >= 0.98 and lowest > 0.7
+    assert _crossing(shower) == 1.0
+    a = shower.trace.arrays()
+    t, z = a["t"], a["sig_ball_pos"][..., 2]
+    rise = {0: [], 1: []}
+    for e in kinds(shower, "throw"):
+        caught = [c["t"] for c in kinds(shower, "catch") if c["ball"] == e["ball"] and c["t"] > e["t"]]
+        if caught:
+            k0, k1 = np.searchsorted(t, [e["t"], min(caught)])
+            rise[e["hand"]].append(z[k0:k1 + 1, e["ball"]].max() - z[k0, e["ball"]])
+    high, low = sorted((np.median(rise[0]), np.median(rise[1])), reverse=True)
+    assert high >= 2 * low and low > 0.0      # 5s high from one hand, 1s that hop from the other
+
+
 def test_hand_states_follow_the_papers_cycle(cascade):
     names = cascade.meta["states"]["hand_right"]
     assert names == ["meet", "decelerate", "accelerate", "follow"]

@@ -56,6 +56,7 @@ class JuggleController:
         self.events = self.rec.events
         self._qacc = np.zeros(model.nv)
         self._mq = np.zeros(model.nv)
+        self._views(data)
         self.schedule = []                            # (t, pattern index) switches asked for
         self.samples = 0
         self.hands = [Hand(0, self), Hand(1, self)]
@@ -82,41 +83,60 @@ class JuggleController:
         self.seat = [m.site(f"seat_{s}").id for s in SIDES]
         self.palm_site = [m.site(f"palm_centre_{s}").id for s in SIDES]
 
+    def _views(self, d):
+        """Views into MjData's arrays, made once: each `d.<field>` read builds a new numpy wrapper, and a
+        fancy index copies, so the per-tick reads go through these instead (MjData never reallocates).
+        Where addresses run consecutively the view is a slice; else it falls back to the index array."""
+        self.ball_pos_view = _rows(d.qpos, self.ball_qpos, self.nb)
+        self.ball_vel_view = _rows(d.qvel, self.ball_dof, self.nb)
+        self._bias = d.qfrc_bias
+        self._arm_act = _span(self.arm_act)
+        self._act, self._act_span = d.act, _span(self.act_adr)
+        self._ctrl = d.ctrl
+        self._qacc_arm = [self._qacc[sl] for sl in self.dof_slices]
+        self._target = np.zeros(len(self.arm_dof))    # the servo set points being built (10)
+        self._damp = np.zeros(len(self.arm_dof))      # kv qd_d of the tick
+        self._hand_cols = [slice(5 * h, 5 * h + 5) for h in (0, 1)]
+
     # ------------------------------------------------------------------ the control tick
     def control(self, t):
         d = self.data
-        pos = d.qpos[self.ball_qpos].reshape(self.nb, 3)
-        self.hist[:-1] = self.hist[1:]
-        self.hist[-1] = pos
+        hist = self.hist
+        hist[:-1] = hist[1:]
+        hist[-1] = d.qpos[self.ball_qpos].reshape(self.nb, 3) if self.ball_pos_view is None else self.ball_pos_view
         self.samples += 1
         if self.schedule and t >= self.schedule[0][0] - 1e-9:
             self.program.request(self.schedule.pop(0)[1])
-        self.rec.tick(t, pos, d.qvel[self.ball_dof].reshape(self.nb, 3))
+        vel = d.qvel[self.ball_dof].reshape(self.nb, 3) if self.ball_vel_view is None else self.ball_vel_view
+        self.rec.tick(t, hist[-1], vel)
         t_next = t + self.dt
         self.hands[0].tick(t, t_next)
         self.hands[1].tick(t, t_next)
         self._servo(int(t / self.dt + 0.5) + 1)
 
     def _servo(self, k):
-        """Set the arm servos to ramp to tick k's targets, feed-forward included (see the module doc)."""
+        """Set the arm servos to ramp to tick k's targets, feed-forward included (see the module doc).
+
+        In place on preallocated vectors (this runs every tick); M qdd_d + c is formed over all dofs, one
+        add, before the arm's entries are taken."""
         if self.filled[0] < k or self.filled[1] < k:
             self._hold(k)
         i = k % RING
-        d, qacc, qdd = self.data, self._qacc, self.qdd[i]
-        qacc[self.dof_slices[0]] = qdd[:5]
-        qacc[self.dof_slices[1]] = qdd[5:]
-        mujoco.mj_mulM(self.model, d, self._mq, qacc)
-        target = self._mq[self.arm_dof]
-        target += d.qfrc_bias[self.arm_dof]
+        qdd, mq, target = self.qdd[i], self._mq, self._target
+        self._qacc_arm[0][:] = qdd[:5]
+        self._qacc_arm[1][:] = qdd[5:]
+        mujoco.mj_mulM(self.model, self.data, mq, self._qacc)
+        mq += self._bias
+        mq.take(self.arm_dof, out=target)
         for h in (0, 1):
             ball = self.hands[h].ball
             if ball is not None and self.rec.holder[ball] == h:
-                target[5 * h:5 * h + 5] += self._ball_load(h, i)
-        target += self.kv * self.qd[i]
+                target[self._hand_cols[h]] += self._ball_load(h, i)
+        target += np.multiply(self.kv, self.qd[i], out=self._damp)
         target *= self.inv_kp
         target += self.q[i]
-        target -= d.act[self.act_adr]
-        d.ctrl[self.arm_act] = target / self.dt
+        target -= self._act[self._act_span]
+        self._ctrl[self._arm_act] = np.divide(target, self.dt, out=target)
 
     def _ball_load(self, h, i):
         """Joint torques that carry a held ball's weight and inertia: J_seat^T m (a_d - g)."""
@@ -181,10 +201,13 @@ class JuggleController:
         tau = min(max(due, early if early is not None else 0.0), late)
         return t_ref + tau, flight_point(p, v, tau, self.step_dt), flight_speed(v, tau)
 
-    def release_state(self, side, slot, shift):
-        """Palm position, velocity and acceleration at the release of the throw on `slot`."""
+    def release_state(self, side, slot, shift=0.0, z=None):
+        """Palm position, velocity and acceleration at the release of the throw on `slot`: at the pattern's
+        release point, moved `shift` in x, or at height `z` when the carry sets it."""
         p = self.program.patterns[slot.pattern]
         pos = np.array(jp.release_point(p, side, slot.arrives, slot.value)) + np.array([shift, 0.0, 0.0])
+        if z is not None:
+            pos[2] = z
         target = self.program.slot(slot.k + slot.value)
         lift = np.array([0.0, 0.0, SEAT])
         span = target.catch_time - self.program.throw_time(slot.k)
@@ -205,7 +228,7 @@ class JuggleController:
         lift = np.array([0.0, 0.0, SEAT])
 
         def clearance(shift):
-            pos, vel, _ = release if not shift else self.release_state(side, slot, shift)
+            pos, vel, _ = release if not shift else self.release_state(side, slot, shift, release[0][2])
             mine = flight(pos + lift, vel, taus, self.step_dt)
             worst = np.inf
             for (t_ref, p, v), due in others:
@@ -239,3 +262,23 @@ class JuggleController:
 
     def derive(self, arrays):
         return self.rec.derive(arrays, self)
+
+
+def _span(idx):
+    """A slice for consecutive addresses (indexing with it gives a view, not a copy), else idx itself."""
+    idx = np.asarray(idx)
+    if len(idx) and np.array_equal(idx, np.arange(idx[0], idx[0] + len(idx))):
+        return slice(int(idx[0]), int(idx[0]) + len(idx))
+    return idx
+
+
+def _rows(vec, idx, n):
+    """An (n, 3) view of `vec` at the addresses idx (3 a row), when each row's are consecutive and the rows
+    evenly spaced (the balls' free joints: position or linear velocity first); else None."""
+    rows = np.asarray(idx).reshape(n, 3)
+    start = int(rows[0, 0])
+    step = int(rows[1, 0] - start) if n > 1 else 3
+    if step < 3 or start + step * n > len(vec) or not np.array_equal(
+            rows, start + step * np.arange(n)[:, None] + np.arange(3)):
+        return None
+    return vec[start:start + step * n].reshape(n, step)[:, :3]

@@ -26,6 +26,7 @@ class Recorder:
         self.catch_due = {}
         self._dropped, self._hits = set(), {}
         self._vel = None
+        self._fall = float(G[2] * ctrl.dt)         # a free ball's change of vertical velocity in one tick
         self._seen_transitions = 0
         self.avoidances = 0
 
@@ -34,19 +35,20 @@ class Recorder:
         self.timeline.append((t, ball, hand))
 
     def tick(self, t, pos, vel):
-        """Drops and collisions, with a cheap test first (this runs every control tick)."""
+        """Drops and collisions, with a cheap test first (this runs every control tick).
+
+        On plain floats: for a handful of balls a loop is cheaper than a dozen numpy calls, and the
+        squared kick is summed in the same order. `vel` may be a live view of the state: it is copied."""
         self.now = t
-        if pos[:, 2].min() < DROP_Z:
+        if min(pos[:, 2].tolist()) < DROP_Z:
             self._drops(t, pos)
+        now = vel.tolist()
         if self._vel is not None:
-            kick = vel - self._vel
-            kick[:, 2] -= G[2] * self.ctrl.dt
-            kick *= kick
-            kick2 = kick.sum(axis=1)
-            kick2[self.holder >= 0] = 0.0
-            if kick2.max() > KICK * KICK:
+            kick2 = [_kick2(v, u, self._fall) if held < 0 else 0.0
+                     for v, u, held in zip(now, self._vel, self.holder.tolist())]
+            if max(kick2) > KICK * KICK:
                 self._collisions(t, pos, np.sqrt(kick2))
-        self._vel = vel
+        self._vel = now
         prog = self.ctrl.program
         while self._seen_transitions < len(prog.transitions):
             tt, a, b = prog.transitions[self._seen_transitions]
@@ -110,6 +112,12 @@ class Recorder:
         return {"sig_ball_pos": arrays["xpos"][:, ctrl.ball_body],
                 "sig_ball_vel": arrays["qvel"][:, ctrl.ball_dof].reshape(n, self.nb, 3),
                 "sig_hand_pos": np.stack(hands, axis=1), "sig_holder": holder, "sig_pattern": pattern}
+
+
+def _kick2(v, u, fall):
+    """Squared change of velocity from u to v (3 floats each) beyond gravity's `fall` in z."""
+    dx, dy, dz = v[0] - u[0], v[1] - u[1], v[2] - u[2] - fall
+    return dx * dx + dy * dy + dz * dz
 
 
 def _rotate(q, v):

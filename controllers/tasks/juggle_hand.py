@@ -16,22 +16,27 @@ import numpy as np
 from ..fsm import Machine, State, Transition
 from . import juggle_patterns as jp
 from .juggle_model import SEAT, SIDES
-from .juggle_plan import G, Quintic
+from .juggle_plan import G, Chain, Quintic
 
 STATES = ("meet", "decelerate", "accelerate", "follow")
 FOLLOW = 0.05         # s the hand follows the released ball (the paper's 0.05 s)
 FOLLOW_PULL = 15.0    # m/s^2 the hand slows in z while following: more than g, so the ball lifts off
+PASS_PULL = 60.0      # m/s^2: after a 1 the hand drops away, so the slow hop clears the cup
 OPEN_LEAD = 0.03      # s before release the fingers open, clear of the ball by the release (the notes: +-30 ms)
 CLOSE_LEAD = 0.02     # s before the catch the fingers start to close (they take ~40 ms to meet the ball)
 STOP_REPLAN = 0.055   # s before the catch the meet stops re-planning (the notes: 50-60 ms)
 REPLAN_TOL = (5e-4, 1e-3)   # s, m: a new estimate closer than this keeps the plan
 REST_MOVE = 0.25      # s to carry a held ball to its rest point
 REST_ACCEL = 0.12     # s to throw from rest (a quintic from rest peaks at 1.5 v / T, 34 m/s^2 for 2.7 m/s)
-REST_VZ = 2.6         # m/s: a typical throw, for the rest point of a ball held with no throw decided
 REST_BACK = 0.04      # m: the rest point is nearer the body than the release (the low hand reaches less)
+REST_VZ = 2.6         # m/s: a typical throw, for the rest point of a ball held with no throw decided
 MIN_SPEED = 0.3       # m/s: the least vertical speed counted in sharing the dwell
 LONG_DWELL = 1.3      # x the pattern's dwell: a longer hold rests the ball in between
 MEET_FULL = 0.16      # s: a meet at least this long matches the ball's velocity in full
+RELEASE_Z = (0.95, 1.45)   # m: the heights a release may move to
+VIA_ABOVE = 0.15      # m: a hand this far above the catch point of a pass gets under it first
+VIA_LEAD = 0.07       # s before the catch the hand is under the catch point
+VIA_DIP = 0.03        # m: how far under
 NOMINAL_FALL = -2.5   # m/s: the fall assumed for a ball not yet thrown
 
 
@@ -62,7 +67,7 @@ class Hand:
         """At rest with `ball` in the cup, at the bottom of its first throw on beat k; returns the palm."""
         self.k, self.ball, self.caught = k, ball, True
         self.value, self.throwing = self.program.peek(k), True
-        palm = self.bottom(REST_VZ)
+        palm = self.bottom(np.array([0.0, 0.0, REST_VZ]))
         self.seg = Quintic(0.0, 0.0, palm, np.zeros(3), np.zeros(3), palm, np.zeros(3), np.zeros(3))
         self.machine.force("decelerate", 0.0)
         self.ctrl.fingers(self.side, True)
@@ -129,12 +134,24 @@ class Hand:
             if abs(t_c - old[0]) < REPLAN_TOL[0] and max(abs(a - b) for a, b in zip(point, old[1])) < REPLAN_TOL[1]:
                 return
         # a short meet matches only part of the fall: matching it all would throw the hand up first
-        vel = [v * min(1.0, (t_c - t_from) / MEET_FULL) for v in vel]
+        share = jp.match(prog.patterns[slot.pattern]) * min(1.0, (t_c - t_from) / MEET_FULL)
+        vel = [v * share for v in vel]
         self.target = (t_c, point, vel)
         self.t_catch = t_c
         p0, v0, a0 = self.seg.state(t_from)
-        self.seg = Quintic(t_from, t_c, p0, v0, a0, np.array(point), np.array(vel), G)
+        self.seg = self._meet_path(t_from, t_c, p0, v0, a0, np.array(point), np.array(vel), slot.arrives == 1)
         self.ctrl.plan(self.side, self.seg, t_from)
+
+    def _meet_path(self, t0, t_c, p0, v0, a0, point, vel, pass_):
+        """A quintic to the catch; for a pass (a 1) seen from high above, two: first down under the catch
+        point, then up to it, so the hand does not come down on the low ball on its way across."""
+        t_via = t_c - VIA_LEAD
+        if not pass_ or p0[2] - point[2] < VIA_ABOVE or t_via - t0 < VIA_LEAD:
+            return Quintic(t0, t_c, p0, v0, a0, point, vel, G)
+        via = point - np.array([0.0, 0.0, VIA_DIP])
+        via_v = np.array([vel[0], vel[1], 0.0])
+        first = Quintic(t0, t_via, p0, v0, a0, via, via_v, np.zeros(3))
+        return Chain(first, Quintic(t_via, t_c, via, via_v, np.zeros(3), point, vel, G))
 
     # ------------------------------------------------------------------ decelerate
     def _enter_decelerate(self, t):
@@ -163,18 +180,34 @@ class Hand:
         if not self.throwing:
             self.k += 2
             self.t_decide = self.program.throw_time(self.k) - REST_ACCEL - REST_MOVE
-            self._rest(t0, REST_VZ, self.t_decide)
+            self._rest(t0, np.array([0.0, 0.0, REST_VZ]), self.t_decide)
             return
         self.release = self.ctrl.release_state(self.side, slot, 0.0)
         t_throw = self.t_release = self.program.throw_time(self.k)
         if from_rest or t_throw - t0 > LONG_DWELL * self.program.patterns[slot.pattern].dwell:
             self.t_split = t_throw - REST_ACCEL
-            self._rest(t0, self.release[1][2], self.t_split)
+            self._rest(t0, self.release[1], self.t_split)
             return
         p0, v0, a0 = self.seg.state(t0)
+        self.release = self._release_for_carry(slot, p0, v0, t_throw - t0)
         self.t_split, bottom = self._bottom_of_scoop(p0, v0, a0, t0, t_throw)
         self.seg = Quintic(t0, self.t_split, p0, v0, a0, *bottom)
         self.ctrl.plan(self.side, self.seg, t0)
+
+    def _release_for_carry(self, slot, p0, v0, dwell):
+        """The release, at the height where one steady upward push from the bottom of the scoop ends.
+
+        The catch fixes where the scoop starts and how fast the ball falls into it; the throw's speed fixes
+        how far the push rises. The release point moves up or down to where both meet, and its velocity is
+        solved again for the promised catch, so the carry never dips or jerks (a few fixed-point steps)."""
+        release = self.release
+        down = max(-v0[2], MIN_SPEED)
+        for _ in range(3):
+            up = max(release[1][2], MIN_SPEED)
+            t_dec = dwell * down / (down + up)
+            z = p0[2] - 0.5 * down * t_dec + 0.5 * up * (dwell - t_dec)
+            release = self.ctrl.release_state(self.side, slot, 0.0, float(np.clip(z, *RELEASE_Z)))
+        return release
 
     def _bottom_of_scoop(self, p0, v0, a0, t0, t1):
         """(time, state) where the carry turns up. Across (x, y) the hand follows one quintic from catch
@@ -192,16 +225,17 @@ class Hand:
         p[2], v[2], a[2] = z, 0.0, push
         return t0 + t_dec, (p, v, a)
 
-    def bottom(self, vz):
-        """Where a throw of vertical speed vz starts from rest: REST_ACCEL of steady push below the release."""
+    def bottom(self, v):
+        """Where a throw of velocity v starts from rest: REST_ACCEL of steady push back along v from the
+        release, so the push is straight (a pass from rest does not swing out first to come back)."""
         slot = self.program.slot(self.k)
         p = self.program.patterns[slot.pattern]
         x, y, z = jp.release_point(p, self.side, slot.arrives, self.value if self.throwing else 3)
-        return np.array([x - REST_BACK, y, z - 0.5 * vz * REST_ACCEL])
+        return np.array([x - REST_BACK, y, z]) - 0.5 * np.asarray(v) * REST_ACCEL
 
-    def _rest(self, t0, vz, until):
+    def _rest(self, t0, v, until):
         """Carry the ball to the bottom of the coming throw and hold it there (unless it is there already)."""
-        rest = self.bottom(vz)
+        rest = self.bottom(v)
         p0, v0, a0 = self.seg.state(t0)
         if np.abs(p0 - rest).max() < 1e-6 and not v0.any():
             return
@@ -223,7 +257,9 @@ class Hand:
         p, v, _ = self.release
         if self.ball is not None:
             self.ctrl.thrown(self.side, self.ball, self.program.slot(self.k), self.release, self.t_release)
-        vz = min(0.0, v[2] - FOLLOW_PULL * FOLLOW)   # slowing faster than the ball, which falls at g
+        # slowing faster than the ball, which falls at g; after a low pass, dropping away below it
+        pull = PASS_PULL if self.value == 1 else FOLLOW_PULL
+        vz = min(0.0, v[2] - pull * FOLLOW)
         end = p + np.array([v[0], v[1], 0.5 * (v[2] + vz)]) * FOLLOW
         self.seg = Quintic(self.t_release, self.t_release + FOLLOW, p, v, self.release[2], end,
                            np.array([v[0], v[1], vz]), np.zeros(3))

@@ -30,7 +30,9 @@ NAMED = {"cascade": "3", "shower": "51", "fountain": "4440"}
 #: so its 5s stay about 1 m high; the fountain's 4s rise 0.5 m.
 TIMING = {"cascade": (0.27, 0.27), "shower": (0.22, 0.18), "fountain": (0.24, 0.24)}
 DEFAULT_TIMING = (0.26, 0.26)
-MIN_PASS = 0.12       # s: the shortest 1-throw, long enough for the catching hand to meet it
+PASS_TIMING = (0.22, 0.18)   # a siteswap with 1s: the shower's, so the hop fits between the beats
+SLOW_STEPS = 15       # the default beat may grow by up to 0.15 s to fit a siteswap (juggle_patterns._slowed)
+MIN_PASS = 0.25       # s: the shortest 1-throw: a 7 cm hop that lifts clear of the cup's lips
 MIN_DWELL = 0.08      # s: the hand needs this long to stop a ball and throw it again
 MIN_VACANT = 0.12     # s: the empty hand needs the 0.05 s follow and a short meet
 MAX_FLIGHT = 1.6      # s: a 3 m rise; higher throws leave the camera and the arm's accuracy
@@ -42,7 +44,7 @@ X_HANDS = 0.34        # in front of the shoulders, forearms a little above level
 GEOMETRY = {
     "cross": {"release": 0.08, "catch": 0.28},
     "self": {"release": 0.17, "catch": 0.30},   # a fountain's ball rises inside and falls outside
-    "pass": {"release": 0.06, "catch": 0.10},   # a 1 goes straight across, low
+    "pass": {"release": 0.16, "catch": 0.10},   # a 1 hops across, low, from outside the passing hand's footprint
 }
 #: heights. The hand turns a ball's fall into the next throw at one steady upward push, the shallowest
 #: scoop the dwell allows; that puts the catch v_c^2 D / (2 (v_c + v_r)) above the bottom of the scoop
@@ -51,6 +53,11 @@ GEOMETRY = {
 Z_BOTTOM = 0.97
 Z_TOP = 1.38          # the highest catch or release the arm reaches well
 MIN_SPEED = 0.3       # m/s: the least vertical speed counted
+#: the share of the arriving ball's velocity the hand matches at the catch: all of it (the paper's meet), but
+#: in patterns with 1s 70%, the soft contact and the closing fingers taking the rest; matching it all would
+#: send the hand on a long climb to get above a fast ball (the shower's left hand, just back from a pass,
+#: has 0.26 s to meet a 5 falling at 3.6 m/s)
+CATCH_MATCH = {"default": 1.0, "with passes": 0.7}
 G = 9.81
 REST = (0.30, 0.18, 1.08)   # where an empty hand waits at the start: x, lateral, z
 
@@ -85,6 +92,11 @@ def speed(p, value):
     return 0.5 * G * (MIN_PASS if value == 1 else value * p.beat - p.dwell)
 
 
+def match(p):
+    """The share of a ball's velocity the hand matches at the catch in pattern p (CATCH_MATCH)."""
+    return CATCH_MATCH["with passes" if 1 in p.values else "default"]
+
+
 def shift(p, value):
     """How early a 1 is thrown before its beat, so that the pass flies MIN_PASS and the catching hand
     still has the full dwell (the shower's passing hand runs this much ahead)."""
@@ -92,7 +104,9 @@ def shift(p, value):
 
 
 def _heights(p, arrives, value):
-    vc, vr = max(speed(p, arrives), MIN_SPEED), max(speed(p, value), MIN_SPEED)
+    flight = arrives * p.beat + shift(p, arrives) - shift(p, value) - p.dwell if arrives not in (None, 0, 2) else 0.0
+    vc = max(match(p) * 0.5 * G * flight, MIN_SPEED)
+    vr = max(speed(p, value), MIN_SPEED)
     k = p.dwell / (2 * (vc + vr))
     return min(Z_BOTTOM + vc * vc * k, Z_TOP), min(Z_BOTTOM + vr * vr * k, Z_TOP)
 
@@ -125,7 +139,7 @@ def resolve(text, dwell=None, flight=None, option="--pattern"):
     """The Pattern for `text` (a name or a siteswap) with the user's dwell and flight, checked."""
     name = str(text).strip().lower()
     values = siteswap.parse(NAMED.get(name, name), option)
-    beat, d = TIMING.get(name, DEFAULT_TIMING)
+    beat, d = TIMING.get(name, PASS_TIMING if 1 in values else DEFAULT_TIMING)
     if dwell is not None:
         d = _in_range("--dwell", dwell, DWELL_RANGE, "a dwell in seconds")
     n = siteswap.balls(values)
@@ -133,8 +147,20 @@ def resolve(text, dwell=None, flight=None, option="--pattern"):
         f = _in_range("--flight", flight, FLIGHT_RANGE, "a flight time in seconds")
         beat = (f + d) / n      # Shannon: (F + D) 2 = (V + D) N, and the hand's cycle V + D is two beats
     pattern = Pattern(name, tuple(values), beat, d)
+    if dwell is None and flight is None:
+        pattern = _slowed(pattern)
     _check_timing(pattern, dwell is not None)
     return pattern
+
+
+def _slowed(p):
+    """A default timing the pattern can keep: the beat lengthened in 10 ms steps until every hand has time
+    between its throws and catches (a 1 thrown early squeezes its hand's next catch, as in 441)."""
+    for extra in range(SLOW_STEPS + 1):
+        q = Pattern(p.name, p.values, round(p.beat + 0.01 * extra, 4), p.dwell)
+        if 2 * q.beat - q.dwell >= MIN_VACANT and _tightest(q) is None:
+            return q
+    return p
 
 
 def _in_range(option, value, bounds, what):

@@ -22,15 +22,15 @@ class Quintic:
         self.t0, self.t1 = float(t0), float(t1)
         T = max(self.t1 - self.t0, 1e-6)
         p0, v0, a0, p1, v1, a1 = (np.asarray(x, dtype=float) for x in (p0, v0, a0, p1, v1, a1))
-        h = p1 - p0
-        c3 = (20 * h - (8 * v1 + 12 * v0) * T - (3 * a0 - a1) * T * T) / (2 * T ** 3)
-        c4 = (-30 * h + (14 * v1 + 16 * v0) * T + (3 * a0 - 2 * a1) * T * T) / (2 * T ** 4)
-        c5 = (12 * h - 6 * (v1 + v0) * T + (a1 - a0) * T * T) / (2 * T ** 5)
-        self.c = np.array([p0, v0, 0.5 * a0, c3, c4, c5])
+        # per coordinate on plain floats: the same IEEE operations as on the arrays, a tenth of the calls
+        high = [_high_terms(T, *x) for x in zip(*(v.tolist() for v in (p0, v0, a0, p1, v1, a1)))]
+        self.c = np.array([p0, v0, 0.5 * a0, *zip(*high)])
         self.end = (p1, v1, a1)
 
     def at(self, t, order=0):
         """Position (order 0), velocity (1) or acceleration (2) at times `t` (scalar or array)."""
+        if np.ndim(t) == 0:
+            return self.state(t)[order]
         tau = np.clip(np.asarray(t, dtype=float) - self.t0, 0.0, self.t1 - self.t0)
         scalar = tau.ndim == 0
         tau = np.atleast_1d(tau)
@@ -52,7 +52,31 @@ class Quintic:
         return np.vander(np.asarray(t, dtype=float) - self.t0, 6, increasing=True) @ self.c
 
     def state(self, t):
-        return self.at(t), self.at(t, 1), self.at(t, 2)
+        """(position, velocity, acceleration) at one time `t`, from one product of the three bases.
+
+        The powers of tau are formed as numpy's vander forms them (each the last times tau), so the
+        values are those of at(t, order) on an array to the bit."""
+        t = float(t)
+        tau = min(max(t - self.t0, 0.0), self.t1 - self.t0)
+        t2 = tau * tau
+        t3 = t2 * tau
+        t4 = t3 * tau
+        basis = np.array([[1.0, tau, t2, t3, t4, t4 * tau],
+                          [0.0, 1.0, tau * 2, t2 * 3, t3 * 4, t4 * 5],
+                          [0.0, 0.0, 2.0, tau * 6, t2 * 12, t3 * 20]])
+        p, v, a = basis @ self.c
+        if t > self.t1:
+            return p, self.end[1].copy(), np.zeros_like(a)
+        return p, v, a
+
+
+def _high_terms(T, p0, v0, a0, p1, v1, a1):
+    """The quintic's t^3, t^4 and t^5 coefficients in one coordinate, on floats."""
+    h = p1 - p0
+    c3 = (20 * h - (8 * v1 + 12 * v0) * T - (3 * a0 - a1) * T * T) / (2 * T ** 3)
+    c4 = (-30 * h + (14 * v1 + 16 * v0) * T + (3 * a0 - 2 * a1) * T * T) / (2 * T ** 4)
+    c5 = (12 * h - 6 * (v1 + v0) * T + (a1 - a0) * T * T) / (2 * T ** 5)
+    return c3, c4, c5
 
 
 def flight(p, v, tau, dt):
@@ -106,3 +130,41 @@ class ParabolaFit:
     def __call__(self, positions):
         """[[p], [v]] now (as lists) from `positions` (samples, 3), oldest first."""
         return (self.solver @ (positions - self.drop)).tolist()
+
+
+class Chain:
+    """Quintics end to end, used as one path (the meet that first gets under the ball, then rises to it)."""
+
+    def __init__(self, *segs):
+        self.segs = segs
+        self.t0, self.t1 = segs[0].t0, segs[-1].t1
+        self.end = segs[-1].end
+
+    def _piece(self, t):
+        for s in self.segs[:-1]:
+            if t < s.t1:
+                return s
+        return self.segs[-1]
+
+    def at(self, t, order=0):
+        if np.ndim(t) == 0:
+            return self._piece(float(t)).at(t, order)
+        t = np.asarray(t, dtype=float)
+        out = self.segs[-1].at(t, order)
+        for s in reversed(self.segs[:-1]):
+            early = t < s.t1
+            if early.any():
+                out[early] = s.at(t[early], order)
+        return out
+
+    def poly(self, t):
+        t = np.asarray(t, dtype=float)
+        out = self.segs[-1].poly(t)
+        for s in reversed(self.segs[:-1]):
+            early = t < s.t1
+            if early.any():
+                out[early] = s.poly(t[early])
+        return out
+
+    def state(self, t):
+        return self._piece(float(t)).state(t)

@@ -201,11 +201,9 @@ class Hand:
         how far the push rises. The release point moves up or down to where both meet, and its velocity is
         solved again for the promised catch, so the carry never dips or jerks (a few fixed-point steps)."""
         release = self.release
-        down = max(-v0[2], MIN_SPEED)
         for _ in range(3):
-            up = max(release[1][2], MIN_SPEED)
-            t_dec = dwell * down / (down + up)
-            z = p0[2] - 0.5 * down * t_dec + 0.5 * up * (dwell - t_dec)
+            _, fall, rise = _scoop(dwell, v0, release[1])
+            z = p0[2] - fall + rise
             release = self.ctrl.release_state(self.side, slot, 0.0, float(np.clip(z, *RELEASE_Z)))
         return release
 
@@ -216,10 +214,9 @@ class Hand:
         allows."""
         pr, vr, ar = self.release
         dwell = t1 - t0
-        down, up = max(-v0[2], MIN_SPEED), max(vr[2], MIN_SPEED)
-        t_dec = dwell * down / (down + up)
-        push = (down + up) / dwell
-        z = 0.5 * (p0[2] - 0.5 * down * t_dec + pr[2] - 0.5 * up * (dwell - t_dec))
+        t_dec, fall, rise = _scoop(dwell, v0, vr)
+        push = (max(-v0[2], MIN_SPEED) + max(vr[2], MIN_SPEED)) / dwell
+        z = 0.5 * (p0[2] - fall + pr[2] - rise)
         across = Quintic(t0, t1, p0, v0, np.array([0.0, 0.0, a0[2]]), pr, vr, ar)
         p, v, a = across.state(t0 + t_dec)
         p[2], v[2], a[2] = z, 0.0, push
@@ -268,3 +265,9 @@ class Hand:
         self.t_release = np.inf
 
 
+def _scoop(dwell, v_catch, v_release):
+    """(time to the bottom, depth below the catch, rise to the release) of a carry at one steady push: the
+    fall and the throw share the dwell in proportion to their vertical speeds."""
+    down, up = max(-v_catch[2], MIN_SPEED), max(v_release[2], MIN_SPEED)
+    t_dec = dwell * down / (down + up)
+    return t_dec, 0.5 * down * t_dec, 0.5 * up * (dwell - t_dec)

@@ -149,21 +149,19 @@ class Chain:
     def at(self, t, order=0):
         if np.ndim(t) == 0:
             return self._piece(float(t)).at(t, order)
-        t = np.asarray(t, dtype=float)
-        out = self.segs[-1].at(t, order)
-        for s in reversed(self.segs[:-1]):
-            early = t < s.t1
-            if early.any():
-                out[early] = s.at(t[early], order)
-        return out
+        return self._piecewise(t, lambda s, ts: s.at(ts, order))
 
     def poly(self, t):
+        return self._piecewise(t, lambda s, ts: s.poly(ts))
+
+    def _piecewise(self, t, evaluate):
+        """evaluate(segment, times) for each time on the segment that covers it."""
         t = np.asarray(t, dtype=float)
-        out = self.segs[-1].poly(t)
+        out = evaluate(self.segs[-1], t)
         for s in reversed(self.segs[:-1]):
             early = t < s.t1
             if early.any():
-                out[early] = s.poly(t[early])
+                out[early] = evaluate(s, t[early])
         return out
 
     def state(self, t):

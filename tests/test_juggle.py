@@ -5,7 +5,7 @@ import pytest
 
 from active_motion.controllers.errors import InputError
 from active_motion.controllers.sim import simulate
-from active_motion.controllers.tasks import juggle
+from active_motion.controllers.tasks import juggle, juggle_patterns as jp
 
 from conftest import run_cli
 
@@ -103,6 +103,23 @@ def test_a_shower_keeps_going_one_hand_high_every_throw_crossing():
             rise[e["hand"]].append(z[k0:k1 + 1, e["ball"]].max() - z[k0, e["ball"]])
     high, low = sorted((np.median(rise[0]), np.median(rise[1])), reverse=True)
     assert high >= 2 * low and low > 0.0      # 5s high from one hand, 1s that hop from the other
+
+
+def test_a_tall_juggler_keeps_going_with_hands_placed_for_his_size():
+    tall = juggle.scenario(juggle.Settings(seconds=20.0, pattern="cascade", height=1.85))
+    base = juggle.scenario(juggle.Settings(seconds=1.0, pattern="cascade"))
+    assert tall.controller.program.patterns[0].size == pytest.approx(1.85 / 1.75)
+    high, low = (jp.catch_point(s.controller.program.patterns[0], 0, 3, 3) for s in (tall, base))
+    assert high[2] > low[2] + 0.04 and high[0] > low[0]
+    result = simulate(tall)
+    assert not kinds(result, "drop") and _metrics(result)[0] >= 1.5
+
+
+def test_siteswap_441_keeps_going_with_its_passes():
+    result = simulate(juggle.scenario(juggle.Settings(seconds=40.0, pattern="441")))
+    assert not kinds(result, "drop") and not kinds(result, "collision")
+    assert _metrics(result)[0] >= 1.5
+    assert _crossing(result) == pytest.approx(1 / 3, abs=0.03)     # only the 1s change hands
 
 
 def test_hand_states_follow_the_papers_cycle(cascade):

@@ -89,7 +89,7 @@ def parse_schedule(text, dwell=None, flight=None):
 def scenario(settings):
     s = settings.resolved()
     plan = parse_schedule(s.schedule, s.dwell, s.flight) if s.schedule else [(jp.resolve(s.pattern, s.dwell, s.flight), s.seconds)]
-    patterns, index = _unique([p for p, _ in plan])
+    patterns, index = _unique([jp.sized(p, s.height) for p, _ in plan])
     n_balls = patterns[0].balls
     spec, rig, geo = juggle_model.build(bodies.adult(s.height, s.mass), n_balls)
     model = spec.compile()
@@ -140,7 +140,7 @@ def start(model, data, ctrl, geo):
             _place(model, data, ctrl, ball, palm + np.array([0, 0, SEAT]), np.zeros(3))
             data.qpos[model.jnt_qposadr[fingers]] = np.radians(HOLD_FINGERS)
         else:
-            palm = np.array(jp.rest_point(side))
+            palm = np.array(jp.rest_point(side, ctrl.program.patterns[0].size))
             data.qpos[model.jnt_qposadr[fingers]] = np.radians(FINGER_DEG["open"])
             hand.start_empty(beat - 2, palm)
         data.qpos[ctrl.arm_qpos[side]] = ik.solve(geo, palm, side)[0]

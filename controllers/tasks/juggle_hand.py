@@ -33,7 +33,7 @@ REST_VZ = 2.6         # m/s: a typical throw, for the rest point of a ball held 
 MIN_SPEED = 0.3       # m/s: the least vertical speed counted in sharing the dwell
 LONG_DWELL = 1.3      # x the pattern's dwell: a longer hold rests the ball in between
 MEET_FULL = 0.16      # s: a meet at least this long matches the ball's velocity in full
-RELEASE_Z = (0.95, 1.45)   # m: the heights a release may move to
+RELEASE_Z = (0.95, 1.45)   # m: the heights a release may move to (a 1.75 m juggler's, see Pattern.size)
 VIA_ABOVE = 0.15      # m: a hand this far above the catch point of a pass gets under it first
 VIA_LEAD = 0.07       # s before the catch the hand is under the catch point
 VIA_DIP = 0.03        # m: how far under
@@ -201,10 +201,12 @@ class Hand:
         how far the push rises. The release point moves up or down to where both meet, and its velocity is
         solved again for the promised catch, so the carry never dips or jerks (a few fixed-point steps)."""
         release = self.release
+        size = self.program.patterns[slot.pattern].size
         for _ in range(3):
             _, fall, rise = _scoop(dwell, v0, release[1])
             z = p0[2] - fall + rise
-            release = self.ctrl.release_state(self.side, slot, 0.0, float(np.clip(z, *RELEASE_Z)))
+            release = self.ctrl.release_state(self.side, slot, 0.0,
+                                              float(np.clip(z, RELEASE_Z[0] * size, RELEASE_Z[1] * size)))
         return release
 
     def _bottom_of_scoop(self, p0, v0, a0, t0, t1):

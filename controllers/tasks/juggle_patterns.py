@@ -18,7 +18,7 @@ with H = 2 hands, N balls and V the hand's empty time, ties the flight F of the 
 to the dwell and the beat: b = (F + D) / N and V = 2 b - D. A 1-throw flies b - D'; the hand that catches
 it uses a shorter dwell D' so the pass flies at least `MIN_PASS` s.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ..errors import InputError
 from . import siteswap
@@ -35,6 +35,7 @@ SLOW_STEPS = 15       # the default beat may grow by up to 0.15 s to fit a sites
 MIN_PASS = 0.25       # s: the shortest 1-throw: a 7 cm hop that lifts clear of the cup's lips
 MIN_DWELL = 0.08      # s: the hand needs this long to stop a ball and throw it again
 MIN_VACANT = 0.12     # s: the empty hand needs the 0.05 s follow and a short meet
+EASY_VACANT = 0.2     # s: what a default timing leaves it, so the meet is not a lunge (juggle_patterns._slowed)
 MAX_FLIGHT = 1.6      # s: a 3 m rise; higher throws leave the camera and the arm's accuracy
 DWELL_RANGE = (0.05, 1.0)
 FLIGHT_RANGE = (0.15, 2.0)
@@ -60,6 +61,9 @@ MIN_SPEED = 0.3       # m/s: the least vertical speed counted
 CATCH_MATCH = {"default": 1.0, "with passes": 0.7}
 G = 9.81
 REST = (0.30, 0.18, 1.08)   # where an empty hand waits at the start: x, lateral, z
+#: the positions above are a 1.75 m juggler's; they scale with the juggler's height (Pattern.size), so a
+#: tall juggler's hands are not left low and close with the forearms hanging
+REFERENCE_HEIGHT = 1.75
 
 
 @dataclass(frozen=True)
@@ -68,6 +72,7 @@ class Pattern:
     values: tuple
     beat: float
     dwell: float
+    size: float = 1.0     # the juggler's height over REFERENCE_HEIGHT: hand positions scale, throw heights not
 
     @property
     def balls(self):
@@ -77,6 +82,11 @@ class Pattern:
     def flight(self):
         """Shannon's F: the flight of the pattern's average throw."""
         return self.balls * self.beat - self.dwell
+
+
+def sized(p, height):
+    """Pattern p for a juggler `height` m tall."""
+    return replace(p, size=height / REFERENCE_HEIGHT)
 
 
 def kind(value):
@@ -108,24 +118,25 @@ def _heights(p, arrives, value):
     vc = max(match(p) * 0.5 * G * flight, MIN_SPEED)
     vr = max(speed(p, value), MIN_SPEED)
     k = p.dwell / (2 * (vc + vr))
-    return min(Z_BOTTOM + vc * vc * k, Z_TOP), min(Z_BOTTOM + vr * vr * k, Z_TOP)
+    bottom, top = Z_BOTTOM * p.size, Z_TOP * p.size
+    return min(bottom + vc * vc * k, top), min(bottom + vr * vr * k, top)
 
 
 def release_point(p, hand, arrives, value):
     """Where `hand` (0 left, 1 right) releases a throw of `value`, the ball having come by `arrives`."""
     side = 1.0 if hand == 0 else -1.0
-    return (X_HANDS, side * GEOMETRY[kind(value)]["release"], _heights(p, arrives, value)[1])
+    return (X_HANDS * p.size, side * GEOMETRY[kind(value)]["release"] * p.size, _heights(p, arrives, value)[1])
 
 
 def catch_point(p, hand, arrives, value):
     """Where `hand` catches a ball arriving from a throw of `arrives`, to throw it on as `value`."""
     side = 1.0 if hand == 0 else -1.0
-    return (X_HANDS, side * GEOMETRY[kind(arrives)]["catch"], _heights(p, arrives, value)[0])
+    return (X_HANDS * p.size, side * GEOMETRY[kind(arrives)]["catch"] * p.size, _heights(p, arrives, value)[0])
 
 
-def rest_point(hand):
+def rest_point(hand, size=1.0):
     side = 1.0 if hand == 0 else -1.0
-    return (REST[0], side * REST[1], REST[2])
+    return (REST[0] * size, side * REST[1] * size, REST[2] * size)
 
 
 def timeline(p, beats=None):
@@ -158,7 +169,7 @@ def _slowed(p):
     between its throws and catches (a 1 thrown early squeezes its hand's next catch, as in 441)."""
     for extra in range(SLOW_STEPS + 1):
         q = Pattern(p.name, p.values, round(p.beat + 0.01 * extra, 4), p.dwell)
-        if 2 * q.beat - q.dwell >= MIN_VACANT and _tightest(q) is None:
+        if 2 * q.beat - q.dwell >= EASY_VACANT and _tightest(q, EASY_VACANT) is None:
             return q
     return p
 
@@ -190,8 +201,8 @@ def _check_timing(p, user_dwell):
                                         f"{MAX_FLIGHT} s (a lower flight or a shorter dwell)")
 
 
-def _tightest(p):
-    """The first beat where a hand would have to catch before its last throw is away, or None."""
+def _tightest(p, vacant=MIN_VACANT):
+    """The first beat where a hand would have less than `vacant` s between a throw and its next catch, or None."""
     tl = timeline(p, 4 * len(p.values) + 2 * siteswap.MAX_THROW)
     for k, (t, hand, value) in enumerate(tl):
         if value == 0:
@@ -200,6 +211,6 @@ def _tightest(p):
         if land < len(tl) and value != 2 and tl[land][0] - p.dwell - t < MIN_PASS - 1e-9:
             return f"the {value} on beat {k} would fly only {tl[land][0] - p.dwell - t:.3f} s"
         prev = k - 2
-        if prev >= 0 and tl[prev][2] not in (0, 2) and t - p.dwell - tl[prev][0] < MIN_VACANT - 1e-9:
+        if prev >= 0 and tl[prev][2] not in (0, 2) and t - p.dwell - tl[prev][0] < vacant - 1e-9:
             return f"the hand on beat {k} would have {t - p.dwell - tl[prev][0]:.3f} s between throw and catch"
     return None

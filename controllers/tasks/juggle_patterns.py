@@ -55,10 +55,11 @@ Z_BOTTOM = 0.97
 Z_TOP = 1.38          # the highest catch or release the arm reaches well
 MIN_SPEED = 0.3       # m/s: the least vertical speed counted
 #: the share of the arriving ball's velocity the hand matches at the catch: all of it (the paper's meet), but
-#: in patterns with 1s 70%, the soft contact and the closing fingers taking the rest; matching it all would
-#: send the hand on a long climb to get above a fast ball (the shower's left hand, just back from a pass,
-#: has 0.26 s to meet a 5 falling at 3.6 m/s)
-CATCH_MATCH = {"default": 1.0, "with passes": 0.7}
+#: in patterns with 1s less, the soft contact and the closing fingers taking the rest; matching it all would
+#: send the hand on a long climb to get above a fast ball after it dropped away from a pass (the shower's
+#: left hand has 0.26 s to meet a 5 falling at 3.6 m/s). Measured over juggler heights 1.70-1.85 m: 441 and
+#: 531 keep every ball at 0.75-0.8 but not at 0.9 or 0.7; the shower, whose passes are tight, only at 0.7.
+CATCH_MATCH = {"default": 1.0, "with passes": 0.8, "tight passes": 0.7}
 G = 9.81
 REST = (0.30, 0.18, 1.08)   # where an empty hand waits at the start: x, lateral, z
 #: the positions above are a 1.75 m juggler's; they scale with the juggler's height (Pattern.size), so a
@@ -104,7 +105,9 @@ def speed(p, value):
 
 def match(p):
     """The share of a ball's velocity the hand matches at the catch in pattern p (CATCH_MATCH)."""
-    return CATCH_MATCH["with passes" if 1 in p.values else "default"]
+    if 1 not in p.values:
+        return CATCH_MATCH["default"]
+    return CATCH_MATCH["tight passes" if tight_passes(p) else "with passes"]
 
 
 def shift(p, value):
@@ -137,6 +140,12 @@ def catch_point(p, hand, arrives, value):
 def rest_point(hand, size=1.0):
     side = 1.0 if hand == 0 else -1.0
     return (REST[0] * size, side * REST[1] * size, REST[2] * size)
+
+
+def tight_passes(p):
+    """Whether p's early 1 leaves no time to catch for it after an ordinary throw from the same hand
+    (the shower's timing: its passing hand passes every ball, so in the pattern itself it never has to)."""
+    return 2 * p.beat - shift(p, 1) - p.dwell < EASY_VACANT - 1e-9
 
 
 def timeline(p, beats=None):

@@ -32,6 +32,7 @@ class Slot:
     arrives: int = None       # the throw that brings it (its value)
     catch_time: float = None  # when the hand is to catch it (None: held from an earlier beat)
     catch_point: tuple = None
+    shift: float = None       # how early its throw leaves, fixed when its ball is promised (a 1's, see jp.shift)
 
     @property
     def hand(self):
@@ -119,7 +120,9 @@ class Program:
                 mask |= 1 << i
         new = self.patterns[self.pending]
         try:
-            throws, phase = siteswap.transition(mask, list(new.values))
+            before = [self.slots[j].value for j in (k - 2, k - 1) if j in self.slots and j < self.committed]
+            throws, phase = siteswap.transition(mask, list(new.values), settle=mask.bit_length(),
+                                                before=before, tight=jp.tight_passes(new))
         except ValueError:          # balls were dropped: the new pattern cannot be reached
             self.pending = None
             return
@@ -138,12 +141,16 @@ class Program:
     def _promise(self, thrown, target):
         """The catch a throw aims at: its beat's throw time less the dwell, at the catch height for it."""
         p = self.patterns[thrown.pattern]
+        target.shift = target.t - self.throw_time(target.k)
         target.catch_time = self.throw_time(target.k) - p.dwell
         target.catch_point = jp.catch_point(p, target.hand, thrown.value, self.peek(target.k))
 
     def throw_time(self, k):
-        """When beat k's throw leaves the hand (a 1 a little before the beat, see juggle_patterns.shift)."""
+        """When beat k's throw leaves the hand (a 1 a little before the beat, see juggle_patterns.shift); once a
+        ball is promised to the beat, the time it was promised for, even if a pattern change alters the throw."""
         s = self.slot(k)
+        if s.shift is not None:
+            return s.t - s.shift      # its ball was promised: the hand keeps that time, whatever it throws
         committed = k < self.committed
         p = self.patterns[s.pattern if committed else self.current]
         return s.t - jp.shift(p, s.value if committed else self.peek(k))

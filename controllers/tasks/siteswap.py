@@ -80,24 +80,55 @@ def throw(mask, value):
 PREFERRED = (3, 4, 5, 2, 6, 1, 7, 0)
 
 
-def transition(mask, values):
-    """(throws, phase): the shortest throws from state `mask` into pattern `values`, entering at `phase`."""
-    targets = {}
-    for phase in range(len(values)):
-        targets.setdefault(state(values, phase), phase)
-    if mask in targets:
-        return [], targets[mask]
-    seen, queue = {mask}, deque([(mask, [])])
+def transition(mask, values, settle=0, before=(), tight=False):
+    """(throws, phase): the shortest throws from state `mask` into pattern `values`, entering at `phase`.
+
+    Two timing rules narrow the choice (both off by default):
+    - no 1 on the first `settle` beats: the balls on them were promised to their hands on the old pattern's
+      timing, and a 1 is thrown early, which would leave the hand no time to hold the ball;
+    - `tight`: no 1 from a hand whose throw two beats before was an ordinary throw (not a 1, a hold or an
+      empty beat): the new pattern's early pass leaves that hand no time to catch (the shower's timing).
+      `before` gives the throws on the two beats before the switch, for that rule."""
+    n = len(values)
+    entries = {}
+    for phase in range(n):
+        entries.setdefault(state(values, phase), []).append(phase)
+
+    def fits(last2, value, beat):
+        if value == 1 and beat < settle:
+            return False
+        return not (tight and value == 1 and len(last2) == 2 and last2[0] not in (0, 1, 2))
+
+    def entry(cur, last2, beat):
+        for phase in entries.get(cur, ()):
+            seq = list(last2)
+            for j in range(max(2, settle - beat)):
+                value = values[(phase + j) % n]
+                if not fits(tuple(seq[-2:]), value, beat + j):
+                    break
+                seq.append(value)
+            else:
+                return phase
+        return None
+
+    start = tuple(before[-2:])
+    if entry(mask, start, 0) is not None:
+        return [], entry(mask, start, 0)
+    seen, queue = {(mask, start, 0)}, deque([(mask, start, [])])
     while queue:
-        cur, path = queue.popleft()
+        cur, last2, path = queue.popleft()
         for v in PREFERRED:
             nxt = throw(cur, v)
-            if nxt is None or nxt in seen:
+            if nxt is None or not fits(last2, v, len(path)):
                 continue
-            if nxt in targets:
-                return path + [v], targets[nxt]
-            seen.add(nxt)
-            queue.append((nxt, path + [v]))
+            after = (last2 + (v,))[-2:]
+            phase = entry(nxt, after, len(path) + 1)
+            if phase is not None:
+                return path + [v], phase
+            key = (nxt, after, min(len(path) + 1, settle))
+            if key not in seen:
+                seen.add(key)
+                queue.append((nxt, after, path + [v]))
     raise ValueError(f"no transition from state {mask:b} into {values}")
 
 

@@ -201,13 +201,12 @@ class JuggleController:
         tau = min(max(due, early if early is not None else 0.0), late)
         return t_ref + tau, flight_point(p, v, tau, self.step_dt), flight_speed(v, tau)
 
-    def release_state(self, side, slot, shift=0.0, z=None):
+    def release_state(self, side, slot, at=None, shift=0.0):
         """Palm position, velocity and acceleration at the release of the throw on `slot`: at the pattern's
-        release point, moved `shift` in x, or at height `z` when the carry sets it."""
+        release point or at `at` where the carry puts it, moved `shift` in x (collision avoidance)."""
         p = self.program.patterns[slot.pattern]
-        pos = np.array(jp.release_point(p, side, slot.arrives, slot.value)) + np.array([shift, 0.0, 0.0])
-        if z is not None:
-            pos[2] = z
+        pos = np.array(jp.release_point(p, side, slot.arrives, slot.value) if at is None else at, dtype=float)
+        pos[0] += shift
         target = self.program.slot(slot.k + slot.value)
         lift = np.array([0.0, 0.0, SEAT])
         span = target.catch_time - self.program.throw_time(slot.k)
@@ -228,7 +227,7 @@ class JuggleController:
         lift = np.array([0.0, 0.0, SEAT])
 
         def clearance(shift):
-            pos, vel, _ = release if not shift else self.release_state(side, slot, shift, release[0][2])
+            pos, vel, _ = release if not shift else self.release_state(side, slot, release[0], shift)
             mine = flight(pos + lift, vel, taus, self.step_dt)
             worst = np.inf
             for (t_ref, p, v), due in others:

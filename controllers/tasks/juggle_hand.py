@@ -134,7 +134,7 @@ class Hand:
             if abs(t_c - old[0]) < REPLAN_TOL[0] and max(abs(a - b) for a, b in zip(point, old[1])) < REPLAN_TOL[1]:
                 return
         # a short meet matches only part of the fall: matching it all would throw the hand up first
-        share = jp.match(prog.patterns[slot.pattern]) * min(1.0, (t_c - t_from) / MEET_FULL)
+        share = jp.match(prog.patterns[slot.pattern], slot.arrives) * min(1.0, (t_c - t_from) / MEET_FULL)
         vel = [v * share for v in vel]
         self.target = (t_c, point, vel)
         self.t_catch = t_c
@@ -182,7 +182,7 @@ class Hand:
             self.t_decide = self.program.throw_time(self.k) - REST_ACCEL - REST_MOVE
             self._rest(t0, np.array([0.0, 0.0, REST_VZ]), self.t_decide)
             return
-        self.release = self.ctrl.release_state(self.side, slot, 0.0)
+        self.release = self.ctrl.release_state(self.side, slot)
         t_throw = self.t_release = self.program.throw_time(self.k)
         if from_rest or t_throw - t0 > LONG_DWELL * self.program.patterns[slot.pattern].dwell:
             self.t_split = t_throw - REST_ACCEL
@@ -202,11 +202,11 @@ class Hand:
         solved again for the promised catch, so the carry never dips or jerks (a few fixed-point steps)."""
         release = self.release
         size = self.program.patterns[slot.pattern].size
+        at = release[0].copy()
         for _ in range(3):
             _, fall, rise = _scoop(dwell, v0, release[1])
-            z = p0[2] - fall + rise
-            release = self.ctrl.release_state(self.side, slot, 0.0,
-                                              float(np.clip(z, RELEASE_Z[0] * size, RELEASE_Z[1] * size)))
+            at[2] = np.clip(p0[2] - fall + rise, RELEASE_Z[0] * size, RELEASE_Z[1] * size)
+            release = self.ctrl.release_state(self.side, slot, at)
         return release
 
     def _bottom_of_scoop(self, p0, v0, a0, t0, t1):
@@ -247,7 +247,7 @@ class Hand:
         slot = self.program.slot(self.k)
         shift = self.ctrl.avoid(self.side, slot, self.release)
         if shift:
-            self.release = self.ctrl.release_state(self.side, slot, shift=shift)
+            self.release = self.ctrl.release_state(self.side, slot, self.release[0], shift)
         p0, v0, a0 = self.seg.state(self.t_split)
         self.seg = Quintic(self.t_split, self.t_release, p0, v0, a0, *self.release)
         self.ctrl.plan(self.side, self.seg, self.t_split)

@@ -11,6 +11,7 @@ import numpy as np
 
 #: keep the elbow at least this bent (rad): a straight arm has no elbow plane
 MIN_BEND = 0.15
+REACH_SOFT = 0.03     # m below full reach where the wrist starts to fall short of its target
 Z = np.array([0.0, 0.0, 1.0])
 
 
@@ -27,7 +28,12 @@ def solve(geo, palm, side):
     wx, wy, wz = rx - geo.palm_reach * rx / flat, ry - geo.palm_reach * ry / flat, rz - geo.palm_lift
     d = np.sqrt(wx * wx + wy * wy + wz * wz)
     nx, ny, nz = wx / d, wy / d, wz / d
-    d = np.clip(d, abs(geo.upper - geo.fore) + 1e-3, (geo.upper + geo.fore) * np.cos(0.5 * MIN_BEND))
+    d = np.maximum(d, abs(geo.upper - geo.fore) + 1e-3)
+    # out of reach the wrist stops short, but smoothly: a hard stop puts a kink in the joint path, whose
+    # planned acceleration then saturates the shoulder (a hand that drops low after a pass)
+    top = (geo.upper + geo.fore) * np.cos(0.5 * MIN_BEND)
+    knee = top - REACH_SOFT
+    d = np.where(d > knee, knee + REACH_SOFT * np.tanh((d - knee) / REACH_SOFT), d)
     a = (d * d + geo.upper ** 2 - geo.fore ** 2) / (2 * d)
     rho = np.sqrt(np.maximum(geo.upper ** 2 - a * a, 0.0))
     # e: the unit vector normal to n in the vertical plane through n, pointing up

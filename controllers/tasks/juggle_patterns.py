@@ -52,7 +52,10 @@ GEOMETRY = {
 #: and the release v_r^2 D / (2 (v_c + v_r)) above it. So a fast ball is caught high and a slow throw
 #: released low (the shower's left hand catches its 5s high and passes low).
 Z_BOTTOM = 0.97
-Z_TOP = 1.38          # the highest catch or release the arm reaches well
+Z_TOP = 1.38          # the highest release the arm reaches well
+#: the highest catch: a hand matching a fast ball's fall has to rise above the catch point first, and past
+#: this it reaches up into the ball (a cascade's 3 caught for a 4 in a transition would be met at 1.29 m)
+Z_CATCH_TOP = 1.25
 MIN_SPEED = 0.3       # m/s: the least vertical speed counted
 #: the share of the arriving ball's velocity the hand matches at the catch: all of it (the paper's meet), but
 #: in patterns with 1s less, the soft contact and the closing fingers taking the rest; matching it all would
@@ -103,9 +106,10 @@ def speed(p, value):
     return 0.5 * G * (MIN_PASS if value == 1 else value * p.beat - p.dwell)
 
 
-def match(p):
-    """The share of a ball's velocity the hand matches at the catch in pattern p (CATCH_MATCH)."""
-    if 1 not in p.values:
+def match(p, arrives=None):
+    """The share of a ball's velocity the hand matches at the catch in pattern p (CATCH_MATCH), for a ball
+    that comes by `arrives` (a pass is caught as in a pattern with passes, also in a transition)."""
+    if 1 not in p.values and arrives != 1:
         return CATCH_MATCH["default"]
     return CATCH_MATCH["tight passes" if tight_passes(p) else "with passes"]
 
@@ -118,11 +122,11 @@ def shift(p, value):
 
 def _heights(p, arrives, value):
     flight = arrives * p.beat + shift(p, arrives) - shift(p, value) - p.dwell if arrives not in (None, 0, 2) else 0.0
-    vc = max(match(p) * 0.5 * G * flight, MIN_SPEED)
+    vc = max(match(p, arrives) * 0.5 * G * flight, MIN_SPEED)
     vr = max(speed(p, value), MIN_SPEED)
     k = p.dwell / (2 * (vc + vr))
-    bottom, top = Z_BOTTOM * p.size, Z_TOP * p.size
-    return min(bottom + vc * vc * k, top), min(bottom + vr * vr * k, top)
+    bottom = Z_BOTTOM * p.size
+    return min(bottom + vc * vc * k, Z_CATCH_TOP * p.size), min(bottom + vr * vr * k, Z_TOP * p.size)
 
 
 def release_point(p, hand, arrives, value):

@@ -33,6 +33,7 @@ class Slot:
     catch_time: float = None  # when the hand is to catch it (None: held from an earlier beat)
     catch_point: tuple = None
     shift: float = None       # how early its throw leaves, fixed when its ball is promised (a 1's, see jp.shift)
+    expects: int = None       # the throw its ball was promised for, as the program then stood
 
     @property
     def hand(self):
@@ -73,7 +74,7 @@ class Program:
             if land in (0, 1):
                 held[land] = ball
             else:
-                self._promise(thrown, target)
+                self._promise(thrown, target, thrown.t)
                 air.append((ball, thrown, target))
             ball += 1
         return held, air
@@ -121,7 +122,8 @@ class Program:
         new = self.patterns[self.pending]
         try:
             before = [self.slots[j].value for j in (k - 2, k - 1) if j in self.slots and j < self.committed]
-            throws, phase = siteswap.transition(mask, list(new.values), settle=mask.bit_length(),
+            promised = [self.slots[k + i].expects if mask >> i & 1 else None for i in range(mask.bit_length())]
+            throws, phase = siteswap.transition(mask, list(new.values), promised=promised,
                                                 before=before, tight=jp.tight_passes(new))
         except ValueError:          # balls were dropped: the new pattern cannot be reached
             self.pending = None
@@ -136,13 +138,18 @@ class Program:
         if s.value == 2:
             target.catch_time = None   # held: the ball never leaves the hand
         else:
-            self._promise(s, target)
+            self._promise(s, target, self.throw_time(s.k))
 
-    def _promise(self, thrown, target):
-        """The catch a throw aims at: its beat's throw time less the dwell, at the catch height for it."""
+    def _promise(self, thrown, target, t_throw):
+        """The catch a throw aims at: its beat's throw time less the dwell, at the catch height for it. A 1
+        flies at least MIN_PASS, the catching hand holding it less (in a transition, where beats come at
+        the old pattern's times)."""
         p = self.patterns[thrown.pattern]
         target.shift = target.t - self.throw_time(target.k)
+        target.expects = self.peek(target.k)
         target.catch_time = self.throw_time(target.k) - p.dwell
+        if thrown.value == 1:
+            target.catch_time = max(target.catch_time, t_throw + jp.MIN_PASS)
         target.catch_point = jp.catch_point(p, target.hand, thrown.value, self.peek(target.k))
 
     def throw_time(self, k):

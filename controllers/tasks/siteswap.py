@@ -80,12 +80,13 @@ def throw(mask, value):
 PREFERRED = (3, 4, 5, 2, 6, 1, 7, 0)
 
 
-def transition(mask, values, settle=0, before=(), tight=False):
+def transition(mask, values, promised=(), before=(), tight=False):
     """(throws, phase): the shortest throws from state `mask` into pattern `values`, entering at `phase`.
 
     Two timing rules narrow the choice (both off by default):
-    - no 1 on the first `settle` beats: the balls on them were promised to their hands on the old pattern's
-      timing, and a 1 is thrown early, which would leave the hand no time to hold the ball;
+    - `promised` gives, for the first beats, the throw each beat's ball was promised to its hand for (None
+      for an empty beat); a 1 stays a 1 there and nothing else becomes one. A 1 leaves early and is caught
+      high and soon, another throw on the beat: a ball caught for one cannot be thrown as the other;
     - `tight`: no 1 from a hand whose throw two beats before was an ordinary throw (not a 1, a hold or an
       empty beat): the new pattern's early pass leaves that hand no time to catch (the shower's timing).
       `before` gives the throws on the two beats before the switch, for that rule."""
@@ -94,8 +95,10 @@ def transition(mask, values, settle=0, before=(), tight=False):
     for phase in range(n):
         entries.setdefault(state(values, phase), []).append(phase)
 
+    settle = len(promised)
+
     def fits(last2, value, beat):
-        if value == 1 and beat < settle:
+        if beat < settle and promised[beat] is not None and value == 1 != promised[beat]:
             return False
         return not (tight and value == 1 and len(last2) == 2 and last2[0] not in (0, 1, 2))
 

@@ -57,6 +57,7 @@ Z_TOP = 1.38          # the highest release the arm reaches well
 #: this it reaches up into the ball (a cascade's 3 caught for a 4 in a transition would be met at 1.29 m)
 Z_CATCH_TOP = 1.25
 MIN_SPEED = 0.3       # m/s: the least vertical speed counted
+REST_PUSH = 0.12      # s: a throw from rest (a held ball) is one steady push this long
 #: the share of the arriving ball's velocity the hand matches at the catch: all of it (the paper's meet), but
 #: in patterns with 1s less, the soft contact and the closing fingers taking the rest; matching it all would
 #: send the hand on a long climb to get above a fast ball after it dropped away from a pass (the shower's
@@ -121,11 +122,13 @@ def shift(p, value):
 
 
 def _heights(p, arrives, value):
-    flight = arrives * p.beat + shift(p, arrives) - shift(p, value) - p.dwell if arrives not in (None, 0, 2) else 0.0
-    vc = max(match(p, arrives) * 0.5 * G * flight, MIN_SPEED)
     vr = max(speed(p, value), MIN_SPEED)
-    k = p.dwell / (2 * (vc + vr))
     bottom = Z_BOTTOM * p.size
+    if arrives in (None, 0, 2):     # a held ball is thrown from rest: one REST_PUSH of steady push up
+        return bottom, min(bottom + 0.5 * vr * REST_PUSH, Z_TOP * p.size)
+    flight = arrives * p.beat + shift(p, arrives) - shift(p, value) - p.dwell
+    vc = max(match(p, arrives) * 0.5 * G * flight, MIN_SPEED)
+    k = p.dwell / (2 * (vc + vr))
     return min(bottom + vc * vc * k, Z_CATCH_TOP * p.size), min(bottom + vr * vr * k, Z_TOP * p.size)
 
 

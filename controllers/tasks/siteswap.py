@@ -98,7 +98,8 @@ def transition(mask, values, promised=(), before=(), tight=False):
     settle = len(promised)
 
     def fits(last2, value, beat):
-        if beat < settle and promised[beat] is not None and value == 1 != promised[beat]:
+        if beat < settle and promised[beat] is not None and (value == 1 != promised[beat] or
+                                                             promised[beat] == 1 and value not in (1, 2)):
             return False
         return not (tight and value == 1 and len(last2) == 2 and last2[0] not in (0, 1, 2))
 

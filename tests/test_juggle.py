@@ -170,6 +170,17 @@ def test_cli_refuses_an_invalid_siteswap_and_writes_nothing(tmp_path):
     assert not out.exists()
 
 
+def test_the_issue_schedule_keeps_every_ball_through_three_transitions():
+    plan = "cascade:15,shower:15,fountain:15,cascade:15"
+    result = simulate(juggle.scenario(juggle.Settings(schedule=plan)))
+    assert not kinds(result, "drop") and not kinds(result, "collision")
+    moves = kinds(result, "transition")
+    assert [(e["from"], e["to"]) for e in moves] == [("cascade", "shower"), ("shower", "fountain"),
+                                                     ("fountain", "cascade")]
+    for e, switch in zip(moves, (15.0, 30.0, 45.0)):
+        assert switch <= e["t"] <= switch + 3.0
+
+
 def test_schedule_switches_patterns_with_a_transition_event():
     scn = juggle.scenario(juggle.Settings(schedule="cascade:3,fountain:4"))
     result = simulate(scn)

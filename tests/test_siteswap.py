@@ -53,6 +53,34 @@ def test_transitions_reach_the_new_pattern(src, dst):
     assert len(throws) <= 3
 
 
+def test_transitions_keep_the_throws_promised_to_balls_in_the_air():
+    cascade, shower = siteswap.parse("3"), siteswap.parse("51")
+    mask = siteswap.state(cascade, 0)
+    # balls promised to the next three beats as 3s: no 1 among them, though one would be shorter
+    throws, phase = siteswap.transition(mask, shower, promised=(3, 3, 3))
+    entered = throws + [shower[(phase + j) % 2] for j in range(4)]
+    assert 1 not in entered[:3]
+    # a ball caught for a pass (shower to fountain) is passed or held, never thrown up
+    fountain = siteswap.parse("4440")
+    mask = siteswap.state(shower, 0)
+    promised = tuple(shower[j % 2] if mask >> j & 1 else None for j in range(mask.bit_length()))
+    throws, phase = siteswap.transition(mask, fountain, promised=promised)
+    for beat, want in enumerate(promised[:len(throws)]):
+        if want == 1:
+            assert throws[beat] in (1, 2)
+        elif want is not None:
+            assert throws[beat] != 1
+
+
+def test_tight_passes_are_not_thrown_after_an_ordinary_throw():
+    throws, phase = siteswap.transition(siteswap.state(siteswap.parse("3"), 0), siteswap.parse("51"),
+                                        before=(3, 3), tight=True)
+    seq = [3, 3] + throws + [siteswap.parse("51")[(phase + j) % 2] for j in range(4)]
+    for i, v in enumerate(seq[2:], 2):
+        if v == 1:
+            assert seq[i - 2] in (0, 1, 2)
+
+
 def test_named_patterns_resolve_with_their_timing():
     cascade = jp.resolve("cascade")
     assert cascade.values == (3,) and cascade.balls == 3

@@ -16,7 +16,7 @@ import numpy as np
 from ..fsm import Machine, State, Transition
 from . import juggle_patterns as jp
 from .juggle_model import SEAT, SIDES
-from .juggle_plan import G, Chain, Quintic
+from .juggle_plan import G, Axes, Chain, Quintic
 
 STATES = ("meet", "decelerate", "accelerate", "follow")
 FOLLOW = 0.05         # s the hand follows the released ball (the paper's 0.05 s)
@@ -34,6 +34,7 @@ MIN_SPEED = 0.3       # m/s: the least vertical speed counted in sharing the dwe
 LONG_DWELL = 1.3      # x the pattern's dwell: a longer hold rests the ball in between
 MEET_FULL = 0.16      # s: a meet at least this long matches the ball's velocity in full
 RELEASE_Z = (0.95, 1.45)   # m: the heights a release may move to (a 1.75 m juggler's, see Pattern.size)
+LINE_UP = 0.05        # s before the catch the hand is under the ball's line, moving with it across
 VIA_ABOVE = 0.15      # m: a hand this far above the catch point of a pass gets under it first
 VIA_LEAD = 0.07       # s before the catch the hand is under the catch point
 VIA_DIP = 0.03        # m: how far under
@@ -139,19 +140,36 @@ class Hand:
         self.target = (t_c, point, vel)
         self.t_catch = t_c
         p0, v0, a0 = self.seg.state(t_from)
-        self.seg = self._meet_path(t_from, t_c, p0, v0, a0, np.array(point), np.array(vel), slot.arrives == 1)
+        self.seg = self._meet_path(t_from, t_c, p0, v0, a0, np.array(point), np.array(vel), slot.arrives == 1,
+                                   share >= 1.0)
         self.ctrl.plan(self.side, self.seg, t_from)
 
-    def _meet_path(self, t0, t_c, p0, v0, a0, point, vel, pass_):
+    def _meet_path(self, t0, t_c, p0, v0, a0, point, vel, pass_, full):
         """A quintic to the catch; for a pass (a 1) seen from high above, two: first down under the catch
         point, then up to it, so the hand does not come down on the low ball on its way across."""
         t_via = t_c - VIA_LEAD
+        if full and not pass_:
+            return self._lined_up(t0, t_c, p0, v0, a0, point, vel)
         if not pass_ or p0[2] - point[2] < VIA_ABOVE or t_via - t0 < VIA_LEAD:
             return Quintic(t0, t_c, p0, v0, a0, point, vel, G)
         via = point - np.array([0.0, 0.0, VIA_DIP])
         via_v = np.array([vel[0], vel[1], 0.0])
         first = Quintic(t0, t_via, p0, v0, a0, via, via_v, np.zeros(3))
         return Chain(first, Quintic(t_via, t_c, via, via_v, np.zeros(3), point, vel, G))
+
+    def _lined_up(self, t0, t_c, p0, v0, a0, point, vel):
+        """A meet whose path across reaches the ball's line LINE_UP before the catch and then moves with
+        it, so the cup is under the ball before it closes in height (not catching up sideways at the end,
+        where a lip would strike the ball)."""
+        t_line = t_c - LINE_UP
+        whole = Quintic(t0, t_c, p0, v0, a0, point, vel, G)
+        if t_line - t0 < LINE_UP:
+            return whole
+        flat = np.array([vel[0], vel[1], 0.0])
+        lined = point - flat * LINE_UP
+        across = Chain(Quintic(t0, t_line, p0, v0, np.array([a0[0], a0[1], 0.0]), lined, flat, np.zeros(3)),
+                       Quintic(t_line, t_c, lined, flat, np.zeros(3), point, flat, np.zeros(3)))
+        return Axes(across, whole)
 
     # ------------------------------------------------------------------ decelerate
     def _enter_decelerate(self, t):

@@ -166,3 +166,23 @@ class Chain:
 
     def state(self, t):
         return self._piece(float(t)).state(t)
+
+
+class Axes:
+    """One path across (x, y) and another in z, used as one path (the meet lines up under the ball before
+    it rises or falls to it)."""
+
+    def __init__(self, across, up):
+        self.across, self.up = across, up
+        self.t0, self.t1 = min(across.t0, up.t0), max(across.t1, up.t1)
+        self.end = tuple(np.concatenate([a[:2], b[2:]]) for a, b in zip(across.end, up.end))
+
+    def at(self, t, order=0):
+        a, b = self.across.at(t, order), self.up.at(t, order)
+        return np.concatenate([a[..., :2], b[..., 2:]], axis=-1)
+
+    def poly(self, t):
+        return np.concatenate([self.across.poly(t)[..., :2], self.up.poly(t)[..., 2:]], axis=-1)
+
+    def state(self, t):
+        return tuple(np.concatenate([a[:2], b[2:]]) for a, b in zip(self.across.state(t), self.up.state(t)))

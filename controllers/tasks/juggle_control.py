@@ -29,6 +29,7 @@ FINGER_DEG = {"open": 45.0, "closed": 125.0}
 CLEAR = 0.01          # m of clearance collision avoidance keeps between balls
 #: m below and above the catch height where the hand may meet a ball early or late, to catch it on time
 CATCH_BAND = (-0.06, 0.08)
+CATCH_OVER_TOP = 0.02  # m: how far over juggle_patterns.Z_CATCH_TOP an early ball may be met
 
 
 class JuggleController:
@@ -195,7 +196,9 @@ class JuggleController:
         late = descent_time(p[2], v[2], z + CATCH_BAND[0], self.step_dt)
         if late is None:
             return None
-        early = descent_time(p[2], v[2], z + CATCH_BAND[1], self.step_dt)
+        # no higher than a little over the highest catch: the hand would reach up into the ball
+        top = max(z, jp.Z_CATCH_TOP * self.program.patterns[slot.pattern].size + SEAT + CATCH_OVER_TOP)
+        early = descent_time(p[2], v[2], min(z + CATCH_BAND[1], top), self.step_dt)
         # phase correction at the catch: meet the ball on time, anywhere in the band around the catch height
         due = slot.catch_time - t_ref if slot.catch_time is not None else late
         tau = min(max(due, early if early is not None else 0.0), late)

@@ -1,0 +1,65 @@
+"""The juggler's parts on their own: inverse kinematics against MuJoCo's forward kinematics, and paths."""
+import mujoco
+import numpy as np
+import pytest
+
+from active_motion.controllers import bodies
+from active_motion.controllers.tasks import juggle_ik as ik, juggle_model
+from active_motion.controllers.tasks.juggle_model import ARM_JOINTS, SIDES
+from active_motion.controllers.tasks.juggle_plan import G, Axes, Chain, Quintic
+
+
+@pytest.fixture(scope="module")
+def arm():
+    spec, _, geo = juggle_model.build(bodies.adult(1.75, 75.0), 3)
+    model = spec.compile()
+    return model, mujoco.MjData(model), geo
+
+
+def _palm(model, data, side, q):
+    for name, value in zip(ARM_JOINTS, q):
+        data.qpos[model.jnt_qposadr[model.joint(f"{name}_{SIDES[side]}").id]] = value
+    mujoco.mj_kinematics(model, data)
+    return data.site(f"palm_centre_{SIDES[side]}").xpos.copy()
+
+
+@pytest.mark.parametrize("side", [0, 1])
+def test_inverse_kinematics_puts_the_palm_on_its_target(arm, side):
+    model, data, geo = arm
+    sign = 1.0 if side == 0 else -1.0
+    targets = np.array([[0.34, sign * y, z] for y in (0.08, 0.2, 0.3) for z in (1.0, 1.15, 1.3)])
+    for target, q in zip(targets, ik.solve(geo, targets, side)):
+        assert np.abs(_palm(model, data, side, q) - target).max() < 1e-6
+
+
+def test_out_of_reach_the_joint_path_bends_smoothly(arm, monkeypatch):
+    """A straight palm path from well inside reach to 10 cm past it: the elbow straightens without a kink
+    (the planned joint acceleration stays finite), and the palm stops short of the target."""
+    model, data, geo = arm
+    s = np.linspace(0.0, 1.0, 1001)
+    path = np.array([0.34, 0.15, 1.05]) + s[:, None] * np.array([0.0, -0.1, -0.45])
+    q = ik.solve(geo, path, 0)
+    soft = np.abs(np.diff(q[:, 3], 2)).max()
+    monkeypatch.setattr(ik, "REACH_SOFT", 1e-9)     # the hard stop it replaced
+    hard = np.abs(np.diff(ik.solve(geo, path, 0)[:, 3], 2)).max()
+    assert soft < hard / 10
+    assert q[:, 3].min() > ik.MIN_BEND - 1e-9
+    last = _palm(model, data, 0, q[-1])
+    assert np.linalg.norm(last - path[-1]) > 0.01
+
+
+def test_axes_take_across_from_one_path_and_height_from_the_other():
+    a = Quintic(0.0, 0.2, np.zeros(3), np.zeros(3), np.zeros(3), np.array([0.1, 0.2, 0.3]), np.ones(3), np.zeros(3))
+    b = Chain(Quintic(0.0, 0.1, np.zeros(3), np.zeros(3), np.zeros(3), np.array([1.0, 1.0, 1.0]), np.zeros(3),
+                      np.zeros(3)),
+              Quintic(0.1, 0.25, np.array([1.0, 1.0, 1.0]), np.zeros(3), np.zeros(3), np.array([2.0, 2.0, 0.5]),
+                      np.zeros(3), G))
+    both = Axes(a, b)
+    assert (both.t0, both.t1) == (0.0, 0.25)
+    ts = np.linspace(0.0, 0.25, 11)
+    got = both.poly(ts)
+    assert np.array_equal(got[:, :2], a.poly(ts)[:, :2]) and np.array_equal(got[:, 2], b.poly(ts)[:, 2])
+    for t in ts:
+        for order, (x, y) in enumerate(zip(both.state(t), zip(a.state(t), b.state(t)))):
+            assert np.array_equal(x[:2], y[0][:2]) and x[2] == y[1][2]
+            assert np.array_equal(both.at(t, order), x)

@@ -44,7 +44,9 @@ FLIGHT_RANGE = (0.15, 2.0)
 X_HANDS = 0.34        # in front of the shoulders, forearms a little above level
 GEOMETRY = {
     "cross": {"release": 0.08, "catch": 0.28},
-    "self": {"release": 0.17, "catch": 0.30},   # a fountain's ball rises inside and falls outside
+    # a fountain's ball rises inside and falls outside, 16 cm apart: a hand's two columns pass 2 cm clear
+    # of each other at 13 cm, so a throw 1 cm off hit the falling ball
+    "self": {"release": 0.15, "catch": 0.31},
     "pass": {"release": 0.16, "catch": 0.10},   # a 1 hops across, low, from outside the passing hand's footprint
 }
 #: heights. The hand turns a ball's fall into the next throw at one steady upward push, the shallowest

@@ -1,7 +1,8 @@
 """One hand's controller: the paper's four states, each planning a quintic path for the palm.
 
 - meet: the hand rises to the falling ball and meets it at the catch height with the ball's velocity
-  and gravity's acceleration, so the ball settles into the cup instead of bouncing. The catch is
+  and gravity's acceleration, so the ball settles into the cup instead of bouncing; it lines up under
+  the ball's path a little before, so no lip strikes the ball as the cup closes in. The catch is
   re-planned every control tick from the ball's fitted parabola until `STOP_REPLAN` before it.
 - decelerate and accelerate (ball in hand): one quintic from the catch to the release, which reverses
   the ball's fall and delivers the throw's velocity at the release point on the beat; it is split where
@@ -145,31 +146,19 @@ class Hand:
         self.ctrl.plan(self.side, self.seg, t_from)
 
     def _meet_path(self, t0, t_c, p0, v0, a0, point, vel, pass_, full):
-        """A quintic to the catch; for a pass (a 1) seen from high above, two: first down under the catch
-        point, then up to it, so the hand does not come down on the low ball on its way across."""
-        t_via = t_c - VIA_LEAD
+        """A quintic to the catch. A meet that matches the ball's velocity in full (`full`) lines up under
+        the ball first (_lined_up); one for a pass (a 1) seen from high above is two quintics: first down
+        under the catch point, then up to it, so the hand does not come down on the low ball on its way
+        across."""
         if full and not pass_:
-            return self._lined_up(t0, t_c, p0, v0, a0, point, vel)
+            return _lined_up(t0, t_c, p0, v0, a0, point, vel)
+        t_via = t_c - VIA_LEAD
         if not pass_ or p0[2] - point[2] < VIA_ABOVE or t_via - t0 < VIA_LEAD:
             return Quintic(t0, t_c, p0, v0, a0, point, vel, G)
         via = point - np.array([0.0, 0.0, VIA_DIP])
         via_v = np.array([vel[0], vel[1], 0.0])
         first = Quintic(t0, t_via, p0, v0, a0, via, via_v, np.zeros(3))
         return Chain(first, Quintic(t_via, t_c, via, via_v, np.zeros(3), point, vel, G))
-
-    def _lined_up(self, t0, t_c, p0, v0, a0, point, vel):
-        """A meet whose path across reaches the ball's line LINE_UP before the catch and then moves with
-        it, so the cup is under the ball before it closes in height (not catching up sideways at the end,
-        where a lip would strike the ball)."""
-        t_line = t_c - LINE_UP
-        whole = Quintic(t0, t_c, p0, v0, a0, point, vel, G)
-        if t_line - t0 < LINE_UP:
-            return whole
-        flat = np.array([vel[0], vel[1], 0.0])
-        lined = point - flat * LINE_UP
-        across = Chain(Quintic(t0, t_line, p0, v0, np.array([a0[0], a0[1], 0.0]), lined, flat, np.zeros(3)),
-                       Quintic(t_line, t_c, lined, flat, np.zeros(3), point, flat, np.zeros(3)))
-        return Axes(across, whole)
 
     # ------------------------------------------------------------------ decelerate
     def _enter_decelerate(self, t):
@@ -291,3 +280,18 @@ def _scoop(dwell, v_catch, v_release):
     down, up = max(-v_catch[2], MIN_SPEED), max(v_release[2], MIN_SPEED)
     t_dec = dwell * down / (down + up)
     return t_dec, 0.5 * down * t_dec, 0.5 * up * (dwell - t_dec)
+
+
+def _lined_up(t0, t_c, p0, v0, a0, point, vel):
+    """A meet whose path across reaches the ball's line LINE_UP before the catch and then moves with it, so
+    the cup is under the ball before it closes in height (not catching up sideways at the end, where a lip
+    would strike the ball). In height it is the one quintic to the catch."""
+    t_line = t_c - LINE_UP
+    whole = Quintic(t0, t_c, p0, v0, a0, point, vel, G)
+    if t_line - t0 < LINE_UP:
+        return whole
+    flat = np.array([vel[0], vel[1], 0.0])
+    lined = point - flat * LINE_UP
+    across = Chain(Quintic(t0, t_line, p0, v0, np.array([a0[0], a0[1], 0.0]), lined, flat, np.zeros(3)),
+                   Quintic(t_line, t_c, lined, flat, np.zeros(3), point, flat, np.zeros(3)))
+    return Axes(across, whole)

@@ -26,7 +26,8 @@ FIT_SAMPLES = 3       # positions in the parabola fit (one per tick)
 FIT_DELAY = 0.015     # s after the release before a position counts as free flight
 #: open: a wall around the cup; closed: past where it meets a seated ball (~105), so the grip is the cap
 FINGER_DEG = {"open": 45.0, "closed": 125.0}
-CLEAR = 0.01          # m of clearance collision avoidance keeps between balls
+CLEAR = 0.02          # m of clearance collision avoidance keeps between balls (each path is good to about 1 cm
+#: near the hands, and a 3-to-5 from the cascade into the shower passed 1 cm under an arriving ball)
 #: m below and above the catch height where the hand may meet a ball early or late, to catch it on time
 CATCH_BAND = (-0.06, 0.08)
 CATCH_OVER_TOP = 0.02  # m: how far over juggle_patterns.Z_CATCH_TOP an early ball may be met

@@ -28,12 +28,14 @@ CLOSE_LEAD = 0.02     # s before the catch the fingers start to close (they take
 STOP_REPLAN = 0.055   # s before the catch the meet stops re-planning (the notes: 50-60 ms)
 REPLAN_TOL = (5e-4, 1e-3)   # s, m: a new estimate closer than this keeps the plan
 REST_MOVE = 0.25      # s to carry a held ball to its rest point
+REST_ACCEL_MAX = 20.0  # m/s^2: the hardest a caught ball is stopped and moved on its way to rest
 REST_ACCEL = jp.REST_PUSH   # s to throw from rest (a quintic from rest peaks at 1.5 v / T, 34 m/s^2 for 2.7 m/s)
 REST_BACK = 0.04      # m: the rest point is nearer the body than the release (the low hand reaches less)
 REST_VZ = 2.6         # m/s: a typical throw, for the rest point of a ball held with no throw decided
 MIN_SPEED = 0.3       # m/s: the least vertical speed counted in sharing the dwell
 LONG_DWELL = 1.3      # x the pattern's dwell: a longer hold rests the ball in between
 MEET_FULL = 0.16      # s: a meet at least this long matches the ball's velocity in full
+MIN_MEET = 0.02       # s: the shortest meet planned
 RELEASE_Z = (0.95, 1.45)   # m: the heights a release may move to (a 1.75 m juggler's, see Pattern.size)
 LINE_UP = 0.05        # s before the catch the hand is under the ball's line, moving with it across
 VIA_ABOVE = 0.15      # m: a hand this far above the catch point of a pass gets under it first
@@ -135,6 +137,7 @@ class Hand:
                 return
             if abs(t_c - old[0]) < REPLAN_TOL[0] and max(abs(a - b) for a, b in zip(point, old[1])) < REPLAN_TOL[1]:
                 return
+        t_c = max(t_c, t_from + MIN_MEET)     # a ball (nearly) past its catch: no path of no length
         # a short meet matches only part of the fall: matching it all would throw the hand up first
         share = jp.match(prog.patterns[slot.pattern], slot.arrives) * min(1.0, (t_c - t_from) / MEET_FULL)
         vel = [v * share for v in vel]
@@ -191,7 +194,10 @@ class Hand:
             return
         self.release = self.ctrl.release_state(self.side, slot)
         t_throw = self.t_release = self.program.throw_time(self.k)
-        if from_rest or t_throw - t0 > LONG_DWELL * self.program.patterns[slot.pattern].dwell:
+        # a long hold rests the ball; "long" against the dwell its catch was promised with, too (a ball
+        # caught on the fountain's dwell is carried, not rested, when the shower's shorter one takes over)
+        promised = t_throw - slot.catch_time if slot.catch_time is not None else 0.0
+        if from_rest or t_throw - t0 > LONG_DWELL * max(self.program.patterns[slot.pattern].dwell, promised):
             self.t_split = t_throw - REST_ACCEL
             self._rest(t0, self.release[1], self.t_split)
             return
@@ -245,7 +251,10 @@ class Hand:
         p0, v0, a0 = self.seg.state(t0)
         if np.abs(p0 - rest).max() < 1e-6 and not v0.any():
             return
-        move = float(np.clip(until - t0, 0.05, REST_MOVE))
+        # no harder than REST_ACCEL_MAX on the ball, stopping its fall and moving it (a quintic from rest to
+        # rest peaks at 5.77 d / T^2): a hold caught late and carried across in a rush flings it out
+        move = max(float(np.clip(until - t0, 0.05, REST_MOVE)), float(np.abs(v0).max()) / REST_ACCEL_MAX,
+                   float(np.sqrt(5.77 * np.abs(rest - p0).max() / REST_ACCEL_MAX)))
         self.seg = Quintic(t0, t0 + move, p0, v0, a0, rest, np.zeros(3), np.zeros(3))
         self.ctrl.plan(self.side, self.seg, t0)
 

@@ -119,13 +119,18 @@ class Program:
             s = self.slots.get(k + i)
             if s is not None and s.ball is not None:
                 mask |= 1 << i
-        new = self.patterns[self.pending]
-        try:
-            before = [self.slots[j].value for j in (k - 2, k - 1) if j in self.slots and j < self.committed]
-            promised = [self.slots[k + i].expects if mask >> i & 1 else None for i in range(mask.bit_length())]
-            throws, phase = siteswap.transition(mask, list(new.values), promised=promised,
-                                                before=before, tight=jp.tight_passes(new))
-        except ValueError:          # balls were dropped: the new pattern cannot be reached
+        new, old = self.patterns[self.pending], self.patterns[self.current]
+        before = [self.slots[j].value for j in (k - 2, k - 1) if j in self.slots and j < self.committed]
+        promised = [self.slots[k + i].expects if mask >> i & 1 else None for i in range(mask.bit_length())]
+        rules = dict(promised=promised, before=before, tight=jp.tight_passes(new))
+        # no throw higher than either pattern's, if the rules allow it (a 6 between fountain and shower fails)
+        for highest in (max(max(new.values), max(old.values)), siteswap.MAX_THROW):
+            try:
+                throws, phase = siteswap.transition(mask, list(new.values), highest=highest, **rules)
+                break
+            except ValueError:
+                continue
+        else:                       # balls were dropped: the new pattern cannot be reached
             self.pending = None
             return
         self.queue = deque((v, self.pending) for v in throws)

@@ -80,8 +80,9 @@ def throw(mask, value):
 PREFERRED = (3, 4, 5, 2, 6, 1, 7, 0)
 
 
-def transition(mask, values, promised=(), before=(), tight=False):
-    """(throws, phase): the shortest throws from state `mask` into pattern `values`, entering at `phase`.
+def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_THROW):
+    """(throws, phase): the shortest throws from state `mask` into pattern `values`, entering at `phase`,
+    none higher than `highest`.
 
     Two timing rules narrow the choice (both off by default):
     - `promised` gives, for the first beats, the throw each beat's ball was promised to its hand for (None
@@ -122,7 +123,7 @@ def transition(mask, values, promised=(), before=(), tight=False):
     while queue:
         cur, last2, path = queue.popleft()
         for v in PREFERRED:
-            nxt = throw(cur, v)
+            nxt = throw(cur, v) if v <= highest else None
             if nxt is None or not fits(last2, v, len(path)):
                 continue
             after = (last2 + (v,))[-2:]

@@ -105,6 +105,12 @@ def test_a_shower_keeps_going_one_hand_high_every_throw_crossing():
     assert high >= 2 * low and low > 0.0      # 5s high from one hand, 1s that hop from the other
 
 
+def test_a_siteswap_with_holds_keeps_going():
+    result = simulate(juggle.scenario(juggle.Settings(seconds=30.0, pattern="423")))
+    assert not kinds(result, "drop") and not kinds(result, "collision")
+    assert _metrics(result)[0] >= 1.5
+
+
 def test_a_tall_juggler_keeps_going_with_hands_placed_for_his_size():
     tall = juggle.scenario(juggle.Settings(seconds=20.0, pattern="cascade", height=1.85))
     base = juggle.scenario(juggle.Settings(seconds=1.0, pattern="cascade"))

@@ -30,6 +30,9 @@ CLEAR = 0.02          # m of clearance collision avoidance keeps between balls (
 #: near the hands, and a 3-to-5 from the cascade into the shower passed 1 cm under an arriving ball)
 #: m below and above the catch height where the hand may meet a ball early or late, to catch it on time
 CATCH_BAND = (-0.06, 0.08)
+#: the release shifts collision avoidance tries, in ball radii along x: the paper's two radii, forward or
+#: back (four, tried when neither cleared, swung a throw from rest 14 cm forward: 423's first throw)
+AVOID_SHIFTS = (2, -2)
 CATCH_OVER_TOP = 0.02  # m: how far over juggle_patterns.Z_CATCH_TOP an early ball may be met
 
 
@@ -221,7 +224,7 @@ class JuggleController:
 
         The ballistic equations give the new ball's flight and each free ball's until it is caught; if
         they pass closer than two radii, the release moves by twice the ball radius in x (the paper's
-        law), forward or back, whichever clears; twice that if neither does."""
+        law), forward or back, whichever clears, else whichever clears more."""
         t0 = self.program.throw_time(slot.k)
         taus = np.linspace(0.0, self.program.slot(slot.k + slot.value).catch_time - t0, 30)
         others = [(self.planned[b], self.rec.catch_due.get(b, np.inf)) for b in range(self.nb)
@@ -244,7 +247,7 @@ class JuggleController:
         if clearance(0.0) >= 2 * BALL_RADIUS + CLEAR:
             return 0.0
         self.rec.avoided(t0, self.hands[side].ball)
-        tries = [k * BALL_RADIUS for k in (2, -2, 4, -4)]
+        tries = [k * BALL_RADIUS for k in AVOID_SHIFTS]
         scores = [clearance(x) for x in tries]
         good = [x for x, c in zip(tries, scores) if c >= 2 * BALL_RADIUS + CLEAR]
         return good[0] if good else tries[int(np.argmax(scores))]

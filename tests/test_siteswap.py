@@ -81,6 +81,12 @@ def test_tight_passes_are_not_thrown_after_an_ordinary_throw():
             assert seq[i - 2] in (0, 1, 2)
 
 
+def test_a_named_pattern_written_as_its_siteswap_keeps_the_names_timing():
+    for name, values in jp.NAMED.items():
+        named, written = jp.resolve(name), jp.resolve(values)
+        assert (named.beat, named.dwell) == (written.beat, written.dwell)
+
+
 def test_named_patterns_resolve_with_their_timing():
     cascade = jp.resolve("cascade")
     assert cascade.values == (3,) and cascade.balls == 3

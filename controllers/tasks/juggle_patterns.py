@@ -168,7 +168,9 @@ def resolve(text, dwell=None, flight=None, option="--pattern"):
     """The Pattern for `text` (a name or a siteswap) with the user's dwell and flight, checked."""
     name = str(text).strip().lower()
     values = siteswap.parse(NAMED.get(name, name), option)
-    beat, d = TIMING.get(name, PASS_TIMING if 1 in values else DEFAULT_TIMING)
+    # a named pattern's siteswap written out (4440) juggles on the name's timing
+    same = next((n for n, v in NAMED.items() if tuple(siteswap.parse(v)) == tuple(values)), name)
+    beat, d = TIMING.get(same, PASS_TIMING if 1 in values else DEFAULT_TIMING)
     if dwell is not None:
         d = _in_range("--dwell", dwell, DWELL_RANGE, "a dwell in seconds")
     n = siteswap.balls(values)

@@ -105,8 +105,10 @@ def test_a_shower_keeps_going_one_hand_high_every_throw_crossing():
     assert high >= 2 * low and low > 0.0      # 5s high from one hand, 1s that hop from the other
 
 
-def test_a_siteswap_with_holds_keeps_going():
-    result = simulate(juggle.scenario(juggle.Settings(seconds=30.0, pattern="423")))
+@pytest.mark.parametrize("pattern, balls", [("423", 3), ("4", 4)])
+def test_a_siteswap_with_holds_and_the_four_ball_fountain_keep_going(pattern, balls):
+    result = simulate(juggle.scenario(juggle.Settings(seconds=30.0, pattern=pattern)))
+    assert result.trace.arrays()["sig_ball_pos"].shape[1] == balls
     assert not kinds(result, "drop") and not kinds(result, "collision")
     assert _metrics(result)[0] >= 1.5
 

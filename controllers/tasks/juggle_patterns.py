@@ -30,6 +30,9 @@ NAMED = {"cascade": "3", "shower": "51", "fountain": "4440"}
 #: so its 5s stay about 1 m high; the fountain's 4s rise 0.5 m.
 TIMING = {"cascade": (0.27, 0.27), "shower": (0.22, 0.18), "fountain": (0.24, 0.24)}
 DEFAULT_TIMING = (0.26, 0.26)
+#: a siteswap without 1s whose highest throw is a named pattern's takes that pattern's timing, so its highest
+#: throws fly as the name's do (a 4-ball fountain, 4, keeps going on the fountain's, not on 0.26 s)
+TIMING_BY_HIGHEST = {3: TIMING["cascade"], 4: TIMING["fountain"]}
 PASS_TIMING = (0.22, 0.18)   # a siteswap with 1s: the shower's, so the hop fits between the beats
 SLOW_STEPS = 15       # the default beat may grow by up to 0.15 s to fit a siteswap (juggle_patterns._slowed)
 MIN_PASS = 0.25       # s: the shortest 1-throw: a 7 cm hop that lifts clear of the cup's lips
@@ -170,7 +173,7 @@ def resolve(text, dwell=None, flight=None, option="--pattern"):
     values = siteswap.parse(NAMED.get(name, name), option)
     # a named pattern's siteswap written out (4440) juggles on the name's timing
     same = next((n for n, v in NAMED.items() if tuple(siteswap.parse(v)) == tuple(values)), name)
-    beat, d = TIMING.get(same, PASS_TIMING if 1 in values else DEFAULT_TIMING)
+    beat, d = TIMING.get(same, PASS_TIMING if 1 in values else TIMING_BY_HIGHEST.get(max(values), DEFAULT_TIMING))
     if dwell is not None:
         d = _in_range("--dwell", dwell, DWELL_RANGE, "a dwell in seconds")
     n = siteswap.balls(values)

@@ -86,8 +86,9 @@ def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_TH
 
     Two timing rules narrow the choice (both off by default):
     - `promised` gives, for the first beats, the throw each beat's ball was promised to its hand for (None
-      for an empty beat); a 1 stays a 1 there and nothing else becomes one. A 1 leaves early and is caught
-      high and soon, another throw on the beat: a ball caught for one cannot be thrown as the other;
+      for an empty beat); a ball promised for a 1 is passed or held (2) there, and no other becomes a 1.
+      A 1 leaves early and is caught high and soon, another throw on the beat: a ball caught for one
+      cannot be thrown as the other;
     - `tight`: no 1 from a hand whose throw two beats before was an ordinary throw (not a 1, a hold or an
       empty beat): the new pattern's early pass leaves that hand no time to catch (the shower's timing).
       `before` gives the throws on the two beats before the switch, for that rule."""
@@ -99,10 +100,8 @@ def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_TH
     settle = len(promised)
 
     def fits(last2, value, beat):
-        if beat < settle and promised[beat] is not None and (value == 1 != promised[beat] or
-                                                             promised[beat] == 1 and value not in (1, 2)):
-            return False
-        return not (tight and value == 1 and len(last2) == 2 and last2[0] not in (0, 1, 2))
+        return _keeps_timing(promised[beat] if beat < settle else None, value) and \
+            not (tight and value == 1 and len(last2) == 2 and last2[0] not in (0, 1, 2))
 
     def entry(cur, last2, beat):
         for phase in entries.get(cur, ()):
@@ -135,6 +134,13 @@ def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_TH
                 seen.add(key)
                 queue.append((nxt, after, path + [v]))
     raise ValueError(f"no transition from state {mask:b} into {values}")
+
+
+def _keeps_timing(promised, value):
+    """Whether a ball promised for the throw `promised` (None: no promise) may be thrown as `value`."""
+    if promised is None:
+        return True
+    return value in (1, 2) if promised == 1 else value != 1
 
 
 def start_phase(values):

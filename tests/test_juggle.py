@@ -198,3 +198,12 @@ def test_schedule_switches_patterns_with_a_transition_event():
     assert result.meta["patterns"] == ["cascade", "fountain"]
     pattern = result.trace.arrays()["sig_pattern"]
     assert pattern[0] == 0 and pattern[-1] == 1
+
+
+def test_a_ball_caught_after_its_throw_time_is_thrown_late_not_blown_up():
+    # 71's passes arrive late in the hand that throws the 7 at once: the hand throws as soon as it can
+    # (it planned a carry that ended before it began, and the servos ran off to 1e48 N m)
+    result = simulate(juggle.scenario(juggle.Settings(seconds=4.0, pattern="71")))
+    q = result.trace.arrays()["qpos"]
+    assert np.isfinite(q).all() and np.abs(q).max() < 100
+    assert kinds(result, "throw") and kinds(result, "catch")

@@ -116,3 +116,18 @@ def test_a_pass_needs_time_to_fly():
     one = next(k for k, (_, _, v) in enumerate(times) if v == 1)
     flight = times[one + 1][0] - p.dwell - times[one][0]
     assert flight >= jp.MIN_PASS - 1e-9
+
+
+@pytest.mark.parametrize("text", ["7531", "741", "75751"])
+def test_a_default_timing_keeps_sevens_under_the_highest_flight(text):
+    # the 1 asks for a long beat and the 7 for a short one: a shorter dwell lets both fit
+    p = jp.resolve(text)
+    assert max(p.values) * p.beat - p.dwell <= jp.MAX_FLIGHT + 1e-9
+    assert p.dwell >= jp.MIN_DWELL and jp._tightest(p) is None
+
+
+def test_a_timing_nobody_asked_for_is_refused_naming_the_pattern_not_a_flight():
+    # a default timing the search could not fit: the user gave no --flight, so the error names --pattern
+    with pytest.raises(InputError) as e:
+        jp._check_timing(jp.Pattern("771", (7, 7, 1), 0.3, 0.1), "--pattern")
+    assert e.value.option == "--pattern" and e.value.value == "771" and "7s fly" in e.value.allowed

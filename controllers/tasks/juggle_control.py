@@ -208,15 +208,16 @@ class JuggleController:
         tau = min(max(due, early if early is not None else 0.0), late)
         return t_ref + tau, flight_point(p, v, tau, self.step_dt), flight_speed(v, tau)
 
-    def release_state(self, side, slot, at=None, shift=0.0):
+    def release_state(self, side, slot, at=None, shift=0.0, t_throw=None):
         """Palm position, velocity and acceleration at the release of the throw on `slot`: at the pattern's
-        release point or at `at` where the carry puts it, moved `shift` in x (collision avoidance)."""
+        release point or at `at` where the carry puts it, moved `shift` in x (collision avoidance), thrown
+        at the beat's time or at `t_throw` (a ball caught too late to throw on time)."""
         p = self.program.patterns[slot.pattern]
         pos = np.array(jp.release_point(p, side, slot.arrives, slot.value) if at is None else at, dtype=float)
         pos[0] += shift
         target = self.program.slot(slot.k + slot.value)
         lift = np.array([0.0, 0.0, SEAT])
-        span = target.catch_time - self.program.throw_time(slot.k)
+        span = target.catch_time - (self.program.throw_time(slot.k) if t_throw is None else t_throw)
         return pos, throw_velocity(pos + lift, np.array(target.catch_point) + lift, span, self.step_dt), np.zeros(3)
 
     def avoid(self, side, slot, release):
@@ -225,7 +226,7 @@ class JuggleController:
         The ballistic equations give the new ball's flight and each free ball's until it is caught; if
         they pass closer than two radii, the release moves by twice the ball radius in x (the paper's
         law), forward or back, whichever clears, else whichever clears more."""
-        t0 = self.program.throw_time(slot.k)
+        t0 = self.hands[side].t_release
         taus = np.linspace(0.0, self.program.slot(slot.k + slot.value).catch_time - t0, 30)
         others = [(self.planned[b], self.rec.catch_due.get(b, np.inf)) for b in range(self.nb)
                   if b != self.hands[side].ball and self.rec.holder[b] < 0 and b in self.planned]
@@ -234,7 +235,7 @@ class JuggleController:
         lift = np.array([0.0, 0.0, SEAT])
 
         def clearance(shift):
-            pos, vel, _ = release if not shift else self.release_state(side, slot, release[0], shift)
+            pos, vel, _ = release if not shift else self.release_state(side, slot, release[0], shift, t0)
             mine = flight(pos + lift, vel, taus, self.step_dt)
             worst = np.inf
             for (t_ref, p, v), due in others:

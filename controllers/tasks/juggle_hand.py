@@ -192,8 +192,10 @@ class Hand:
             self.t_decide = self.program.throw_time(self.k) - REST_ACCEL - REST_MOVE
             self._rest(t0, np.array([0.0, 0.0, REST_VZ]), self.t_decide)
             return
-        self.release = self.ctrl.release_state(self.side, slot)
-        t_throw = self.t_release = self.program.throw_time(self.k)
+        # a ball caught too late to throw on time is thrown as soon as the hand can stop it and throw again,
+        # still for its promised catch
+        t_throw = self.t_release = max(self.program.throw_time(self.k), t0 + jp.MIN_DWELL)
+        self.release = self.ctrl.release_state(self.side, slot, t_throw=t_throw)
         # a long hold rests the ball; "long" against the dwell its catch was promised with, too (a ball
         # caught on the fountain's dwell is carried, not rested, when the shower's shorter one takes over)
         promised = t_throw - slot.catch_time if slot.catch_time is not None else 0.0
@@ -219,7 +221,7 @@ class Hand:
         for _ in range(3):
             _, fall, rise = _scoop(dwell, v0, release[1])
             at[2] = np.clip(p0[2] - fall + rise, RELEASE_Z[0] * size, RELEASE_Z[1] * size)
-            release = self.ctrl.release_state(self.side, slot, at)
+            release = self.ctrl.release_state(self.side, slot, at, t_throw=self.t_release)
         return release
 
     def _bottom_of_scoop(self, p0, v0, a0, t0, t1):
@@ -263,7 +265,7 @@ class Hand:
         slot = self.program.slot(self.k)
         shift = self.ctrl.avoid(self.side, slot, self.release)
         if shift:
-            self.release = self.ctrl.release_state(self.side, slot, self.release[0], shift)
+            self.release = self.ctrl.release_state(self.side, slot, self.release[0], shift, self.t_release)
         p0, v0, a0 = self.seg.state(self.t_split)
         self.seg = Quintic(self.t_split, self.t_release, p0, v0, a0, *self.release)
         self.ctrl.plan(self.side, self.seg, self.t_split)

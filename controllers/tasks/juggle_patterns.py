@@ -183,18 +183,27 @@ def resolve(text, dwell=None, flight=None, option="--pattern"):
     pattern = Pattern(name, tuple(values), beat, d)
     if dwell is None and flight is None:
         pattern = _slowed(pattern)
-    _check_timing(pattern, dwell is not None)
+    _check_timing(pattern, "--dwell" if dwell is not None else "--flight" if flight is not None else option)
     return pattern
 
 
 def _slowed(p):
     """A default timing the pattern can keep: the beat lengthened in 10 ms steps until every hand has time
-    between its throws and catches (a 1 thrown early squeezes its hand's next catch, as in 441)."""
-    for extra in range(SLOW_STEPS + 1):
-        q = Pattern(p.name, p.values, round(p.beat + 0.01 * extra, 4), p.dwell)
-        if 2 * q.beat - q.dwell >= EASY_VACANT and _tightest(q, EASY_VACANT) is None:
-            return q
+    between its throws and catches (a 1 thrown early squeezes its hand's next catch, as in 441) and the
+    highest throw stays under MAX_FLIGHT; where no beat does at the default dwell, shorter dwells are tried
+    (7531: the 1 needs a long beat, the 7 a short one)."""
+    dwells = [p.dwell] + [round(p.dwell - 0.01 * i, 4) for i in range(1, 100) if p.dwell - 0.01 * i >= MIN_DWELL]
+    for dwell in dwells:
+        for extra in range(SLOW_STEPS + 1):
+            q = Pattern(p.name, p.values, round(p.beat + 0.01 * extra, 4), dwell)
+            if _keepable(q):
+                return q
     return p
+
+
+def _keepable(q):
+    return (2 * q.beat - q.dwell >= EASY_VACANT and _tightest(q, EASY_VACANT) is None
+            and max(q.values) * q.beat - q.dwell <= MAX_FLIGHT)
 
 
 def _in_range(option, value, bounds, what):
@@ -203,9 +212,10 @@ def _in_range(option, value, bounds, what):
     return float(value)
 
 
-def _check_timing(p, user_dwell):
-    option = "--dwell" if user_dwell else "--flight"
-    value = p.dwell if user_dwell else round(p.flight, 4)
+def _check_timing(p, option):
+    """Refuse a timing the hands cannot keep, naming `option`: --dwell, --flight or, for a default timing
+    that no beat fits, the pattern's own option."""
+    value = p.dwell if option == "--dwell" else round(p.flight, 4) if option == "--flight" else p.name
     vacant = 2 * p.beat - p.dwell
     shannon = (f"Shannon's theorem (F + D) H = (V + D) N with F = {p.flight:.3f} s, D = {p.dwell:.3f} s, "
                f"H = 2, N = {p.balls} gives a beat of {p.beat:.3f} s")

@@ -27,6 +27,12 @@ def best_of(fn, repeat=3):
 
 
 def task_ratio(task, seconds):
+    """The controlled run against two raw `mj_step` loops on the same model and timestep.
+
+    - `ratio`: raw steps with zero control (the limp body; balls come to rest on the floor or in the hands);
+    - `ratio_same_motion`: raw steps replaying the controls the controller chose, so MuJoCo does the same
+      work (the same contacts and solver iterations) and the difference is only what Python adds.
+    """
     from active_motion.controllers import sim, tasks
 
     module = tasks.load(task)
@@ -44,11 +50,39 @@ def task_ratio(task, seconds):
         for _ in range(steps):
             mujoco.mj_step(m, d)
 
+    replay = same_motion(module, settings)
     build = best_of(lambda: module.scenario(settings))
-    t_ctrl, t_raw = best_of(controlled) - build, best_of(raw)
+    t_ctrl, t_raw, t_same = best_of(controlled) - build, best_of(raw), best_of(replay)
     return {"task": task, "sim_seconds": seconds, "steps": steps, "raw_mj_step_s": t_raw,
-            "controlled_s": t_ctrl, "ratio": t_raw / t_ctrl, "real_time_factor": seconds / t_ctrl,
+            "raw_same_motion_s": t_same, "controlled_s": t_ctrl, "ratio": t_raw / t_ctrl,
+            "ratio_same_motion": t_same / t_ctrl, "real_time_factor": seconds / t_ctrl,
             "steps_per_s": steps / t_ctrl}
+
+
+def same_motion(module, settings):
+    """A function stepping raw `mj_step` through the controls one controlled run chose, one step a call."""
+    from active_motion.controllers import sim
+
+    scn = module.scenario(settings)
+    chosen, control = [], scn.controller.control
+
+    def recording(t):
+        control(t)
+        chosen.append(scn.data.ctrl.copy())
+
+    scn.controller.control = recording
+    sim.Runner(scn, 200.0).run()
+    m = copy.deepcopy(scn.model)
+    k = int(round(scn.control_dt / m.opt.timestep))
+    start = module.scenario(settings).data
+
+    def replay():
+        d = copy.deepcopy(start)
+        for ctrl in chosen:
+            d.ctrl[:] = ctrl
+            for _ in range(k):
+                mujoco.mj_step(m, d)
+    return replay
 
 
 def bake_rates():
@@ -130,7 +164,8 @@ def main():
     for task in tasks.available():
         r = task_ratio(task, 20.0)
         out["tasks"].append(r)
-        print(f"{task}: ratio {r['ratio']:.2f} to raw mj_step, {r['real_time_factor']:.0f}x real time", flush=True)
+        print(f"{task}: ratio {r['ratio']:.2f} to raw mj_step with zero control, {r['ratio_same_motion']:.2f} to raw "
+              f"mj_step replaying the same controls; {r['real_time_factor']:.0f}x real time", flush=True)
     b = bake_rates()
     out["bake"] = b
     print(f"bake: whole bake (rig and keys) {b['whole_bake_s']:.3f} s; keys {b['keys_per_s']:.0f} keys/s; {b['vs_keyframe_insert']:.0f}x keyframe_insert, "

@@ -29,7 +29,6 @@ STOP_REPLAN = 0.055   # s before the catch the meet stops re-planning (the notes
 REPLAN_TOL = (5e-4, 1e-3)   # s, m: a new estimate closer than this keeps the plan
 REST_MOVE = 0.25      # s to carry a held ball to its rest point
 REST_ACCEL_MAX = 20.0  # m/s^2: the hardest a caught ball is stopped and moved on its way to rest
-REST_ACCEL = jp.REST_PUSH   # s to throw from rest (a quintic from rest peaks at 1.5 v / T, 34 m/s^2 for 2.7 m/s)
 REST_BACK = 0.04      # m: the rest point is nearer the body than the release (the low hand reaches less)
 REST_VZ = 2.6         # m/s: a typical throw, for the rest point of a ball held with no throw decided
 MIN_SPEED = 0.3       # m/s: the least vertical speed counted in sharing the dwell
@@ -189,7 +188,7 @@ class Hand:
         self.value, self.throwing, self.t_split = value, value not in (0, 2), np.inf
         if not self.throwing:
             self.k += 2
-            self.t_decide = self.program.throw_time(self.k) - REST_ACCEL - REST_MOVE
+            self.t_decide = self.program.throw_time(self.k) - self._push(REST_VZ) - REST_MOVE
             self._rest(t0, np.array([0.0, 0.0, REST_VZ]), self.t_decide)
             return
         # a ball caught too late to throw on time is thrown as soon as the hand can stop it and throw again,
@@ -200,7 +199,7 @@ class Hand:
         # caught on the fountain's dwell is carried, not rested, when the shower's shorter one takes over)
         promised = t_throw - slot.catch_time if slot.catch_time is not None else 0.0
         if from_rest or t_throw - t0 > LONG_DWELL * max(self.program.patterns[slot.pattern].dwell, promised):
-            self.t_split = t_throw - REST_ACCEL
+            self.t_split = t_throw - self._push(self.release[1][2])
             self._rest(t0, self.release[1], self.t_split)
             return
         p0, v0, a0 = self.seg.state(t0)
@@ -240,12 +239,15 @@ class Hand:
         return t0 + t_dec, (p, v, a)
 
     def bottom(self, v):
-        """Where a throw of velocity v starts from rest: REST_ACCEL of steady push back along v from the
+        """Where a throw of velocity v starts from rest: one push (jp.rest_push) back along v from the
         release, so the push is straight (a pass from rest does not swing out first to come back)."""
         slot = self.program.slot(self.k)
         p = self.program.patterns[slot.pattern]
         x, y, z = jp.release_point(p, self.side, slot.arrives, self.value if self.throwing else 3)
-        return np.array([x - REST_BACK, y, z]) - 0.5 * np.asarray(v) * REST_ACCEL
+        return np.array([x - REST_BACK, y, z]) - 0.5 * np.asarray(v) * jp.rest_push(v[2], p.size)
+
+    def _push(self, vz):
+        return jp.rest_push(vz, self.program.patterns[self.program.slot(self.k).pattern].size)
 
     def _rest(self, t0, v, until):
         """Carry the ball to the bottom of the coming throw and hold it there (unless it is there already)."""

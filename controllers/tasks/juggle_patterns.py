@@ -62,7 +62,12 @@ Z_TOP = 1.38          # the highest release the arm reaches well
 #: this it reaches up into the ball (a cascade's 3 caught for a 4 in a transition would be met at 1.29 m)
 Z_CATCH_TOP = 1.25
 MIN_SPEED = 0.3       # m/s: the least vertical speed counted
-REST_PUSH = 0.12      # s: a throw from rest (a held ball) is one steady push this long
+REST_PUSH = 0.12      # s: a throw from rest (a held ball) is one steady push at least this long
+#: m/s^2: a quintic from rest to the release peaks at 1.5 v / T, 44 m/s^2 for a fountain's 3.5 m/s 4 in
+#: REST_PUSH; a faster throw pushes longer to stay under it, as far as the arm's height range allows
+#: (rest_push). Measured: 522 keeps its balls 16-30 s instead of 1.7 s; at 34 the fountain's 4s changed and
+#: it dropped a ball
+REST_PEAK = 46.0
 #: the share of the arriving ball's velocity the hand matches at the catch: all of it (the paper's meet), but
 #: in patterns with 1s less, the soft contact and the closing fingers taking the rest; matching it all would
 #: send the hand on a long climb to get above a fast ball after it dropped away from a pass (the shower's
@@ -129,12 +134,20 @@ def shift(p, value):
 def _heights(p, arrives, value):
     vr = max(speed(p, value), MIN_SPEED)
     bottom = Z_BOTTOM * p.size
-    if arrives in (None, 0, 2):     # a held ball is thrown from rest: one REST_PUSH of steady push up
-        return bottom, min(bottom + 0.5 * vr * REST_PUSH, Z_TOP * p.size)
+    if arrives in (None, 0, 2):     # a held ball is thrown from rest: one steady push up
+        return bottom, min(bottom + 0.5 * vr * rest_push(vr, p.size), Z_TOP * p.size)
     flight = arrives * p.beat + shift(p, arrives) - shift(p, value) - p.dwell
     vc = max(match(p, arrives) * 0.5 * G * flight, MIN_SPEED)
     k = p.dwell / (2 * (vc + vr))
     return min(bottom + vc * vc * k, Z_CATCH_TOP * p.size), min(bottom + vr * vr * k, Z_TOP * p.size)
+
+
+def rest_push(vz, size=1.0):
+    """How long (s) a throw from rest of vertical speed vz pushes: REST_PUSH, longer for a fast throw so the
+    push peaks under REST_PEAK, but no longer than the steady push from Z_BOTTOM to Z_TOP takes (522's 5s
+    from rest at 0.12 s peaked at 64 m/s^2, and the arm's lag sent them 14 cm off)."""
+    vz = max(vz, MIN_SPEED)
+    return max(REST_PUSH, min(1.5 * vz / REST_PEAK, 2 * (Z_TOP - Z_BOTTOM) * size / vz))
 
 
 def release_point(p, hand, arrives, value):

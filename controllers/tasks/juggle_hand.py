@@ -194,14 +194,16 @@ class Hand:
         # a ball caught too late to throw on time is thrown as soon as the hand can stop it and throw again,
         # still for its promised catch
         t_throw = self.t_release = max(self.program.throw_time(self.k), t0 + jp.MIN_DWELL)
-        self.release = self.ctrl.release_state(self.side, slot, t_throw=t_throw)
         # a long hold rests the ball; "long" against the dwell its catch was promised with, too (a ball
         # caught on the fountain's dwell is carried, not rested, when the shower's shorter one takes over)
         promised = t_throw - slot.catch_time if slot.catch_time is not None else 0.0
         if from_rest or t_throw - t0 > LONG_DWELL * max(self.program.patterns[slot.pattern].dwell, promised):
+            # thrown from rest: released where one push from the rest point ends (jp._heights for a held ball)
+            self.release = self.ctrl.release_state(self.side, slot, self._rest_release(), t_throw=t_throw)
             self.t_split = t_throw - self._push(self.release[1][2])
             self._rest(t0, self.release[1], self.t_split)
             return
+        self.release = self.ctrl.release_state(self.side, slot, t_throw=t_throw)
         p0, v0, a0 = self.seg.state(t0)
         self.release = self._release_for_carry(slot, p0, v0, t_throw - t0)
         self.t_split, bottom = self._bottom_of_scoop(p0, v0, a0, t0, t_throw)
@@ -241,10 +243,14 @@ class Hand:
     def bottom(self, v):
         """Where a throw of velocity v starts from rest: one push (jp.rest_push) back along v from the
         release, so the push is straight (a pass from rest does not swing out first to come back)."""
+        x, y, z = self._rest_release()
+        size = self.program.patterns[self.program.slot(self.k).pattern].size
+        return np.array([x - REST_BACK, y, z]) - 0.5 * np.asarray(v) * jp.rest_push(v[2], size)
+
+    def _rest_release(self):
+        """Where beat k's throw is released when it is thrown from rest (whatever the ball arrived by)."""
         slot = self.program.slot(self.k)
-        p = self.program.patterns[slot.pattern]
-        x, y, z = jp.release_point(p, self.side, slot.arrives, self.value if self.throwing else 3)
-        return np.array([x - REST_BACK, y, z]) - 0.5 * np.asarray(v) * jp.rest_push(v[2], p.size)
+        return jp.release_point(self.program.patterns[slot.pattern], self.side, None, self.value if self.throwing else 3)
 
     def _push(self, vz):
         return jp.rest_push(vz, self.program.patterns[self.program.slot(self.k).pattern].size)

@@ -4,8 +4,8 @@ Every control tick (10 ms) it reads the balls, lets each hand's state machine pl
 servos. The servo arithmetic runs inside MuJoCo: each arm joint's actuator is a PD servo whose set point
 is the actuator's activation, integrated from ctrl, so it ramps to the next tick's target instead of
 stepping. Into that target goes the feed-forward of a simplified forward dynamics: the torque
-M(q) qdd_d + c(q, qd) (mj_mulM on the step's mass matrix, plus qfrc_bias: gravity, Coriolis) and
-kv qd_d, divided by kp, so that kp (act - q) - kv qd = tau_ff + kp (q_d - q) + kv (qd_d - qd).
+M(q) qdd_d + c(q, qd) (mj_mulM on the step's mass matrix, plus qfrc_bias: gravity, Coriolis), the
+kv dt qdd_d that implicit damping adds, and kv qd_d, divided by kp, so that kp (act - q) - kv qd = tau_ff + kp (q_d - q) + kv (qd_d - qd).
 Joint targets come from the analytic inverse kinematics, solved once per planned path for all the ticks
 it covers (and 3 ms either side, for the velocity and acceleration). The per-tick Python is a handful of
 array operations; planning happens at state changes and when a catch estimate moves.
@@ -31,8 +31,9 @@ CLEAR = 0.02          # m of clearance collision avoidance keeps between balls (
 #: m below and above the catch height where the hand may meet a ball early or late, to catch it on time
 CATCH_BAND = (-0.06, 0.08)
 #: the release shifts collision avoidance tries, in ball radii along x: the paper's two radii, forward or
-#: back (four, tried when neither cleared, swung a throw from rest 14 cm forward: 423's first throw)
-AVOID_SHIFTS = (2, -2)
+#: back, then three where two do not clear (a cascade's last 3 and the fountain's first 4 at the switch),
+#: but not for a throw from rest: three or four swing 423's first throw too far forward
+AVOID_SHIFTS = (2, -2, 3, -3)
 CATCH_OVER_TOP = 0.02  # m: how far over juggle_patterns.Z_CATCH_TOP an early ball may be met
 
 
@@ -80,6 +81,10 @@ class JuggleController:
         self.kp = m.actuator_gainprm[self.arm_act, 0].copy()
         self.inv_kp = 1.0 / self.kp
         self.kv = -m.actuator_biasprm[self.arm_act, 2].copy()
+        # implicitfast integrates the servo's damping implicitly, which acts as extra inertia kv dt on each
+        # joint: the feed-forward carries it too, else every planned acceleration falls 2-8 % short (a
+        # 5 from rest left with 0.1 m/s less across, 10 cm off where it lands)
+        self.kv_dt = self.kv * m.opt.timestep
         self.fingers_act = [[m.actuator(f"{f}_{s}").id for f in ("finger", "thumb")] for s in SIDES]
         balls = [m.body(f"ball_{i}").id for i in range(self.nb)]
         self.ball_body = np.array(balls)
@@ -133,6 +138,7 @@ class JuggleController:
         mujoco.mj_mulM(self.model, self.data, mq, self._qacc)
         mq += self._bias
         mq.take(self.arm_dof, out=target)
+        target += np.multiply(self.kv_dt, qdd, out=self._damp)
         for h in (0, 1):
             ball = self.hands[h].ball
             if ball is not None and self.rec.holder[ball] == h:
@@ -248,7 +254,7 @@ class JuggleController:
         if clearance(0.0) >= 2 * BALL_RADIUS + CLEAR:
             return 0.0
         self.rec.avoided(t0, self.hands[side].ball)
-        tries = [k * BALL_RADIUS for k in AVOID_SHIFTS]
+        tries = [k * BALL_RADIUS for k in (AVOID_SHIFTS[:2] if self.hands[side].rested else AVOID_SHIFTS)]
         scores = [clearance(x) for x in tries]
         good = [x for x, c in zip(tries, scores) if c >= 2 * BALL_RADIUS + CLEAR]
         return good[0] if good else tries[int(np.argmax(scores))]

@@ -34,6 +34,7 @@ REST_VZ = 2.6         # m/s: a typical throw, for the rest point of a ball held 
 MIN_SPEED = 0.3       # m/s: the least vertical speed counted in sharing the dwell
 LONG_DWELL = 1.3      # x the pattern's dwell: a longer hold rests the ball in between
 MEET_FULL = 0.16      # s: a meet at least this long matches the ball's velocity in full
+MEET_LONG = 0.3       # s: the longest meet; an empty hand with longer to wait waits at the catch point
 MIN_MEET = 0.02       # s: the shortest meet planned
 RELEASE_Z = (0.95, 1.45)   # m: the heights a release may move to (a 1.75 m juggler's, see Pattern.size)
 LINE_UP = 0.05        # s before the catch the hand is under the ball's line, moving with it across
@@ -53,6 +54,7 @@ class Hand:
         self.ball = None         # the ball in hand or on its way
         self.value = None        # the throw it will make on beat k
         self.t_catch = self.t_split = self.t_release = self.t_end = np.inf
+        self.rested = False   # whether the coming throw starts from rest
         self.target = None       # (t, palm position, velocity) of the planned catch
         self.caught = self.throwing = False
         self.t_decide = np.inf
@@ -153,7 +155,14 @@ class Hand:
         under the catch point, then up to it, so the hand does not come down on the low ball on its way
         across."""
         if full and not pass_:
-            return _lined_up(t0, t_c, p0, v0, a0, point, vel)
+            start = t_c - MEET_LONG
+            if start - t0 < MEET_FULL:
+                return _lined_up(t0, t_c, p0, v0, a0, point, vel)
+            # a long wait: to the catch point first, at rest, and from there the meet of MEET_LONG (one quintic
+            # over the whole wait rises far above the catch to come down at the ball's speed, where the
+            # ball falls onto the open fingers)
+            wait = Quintic(t0, start, p0, v0, a0, point, np.zeros(3), np.zeros(3))
+            return Chain(wait, _lined_up(start, t_c, point, np.zeros(3), np.zeros(3), point, vel))
         t_via = t_c - VIA_LEAD
         if not pass_ or p0[2] - point[2] < VIA_ABOVE or t_via - t0 < VIA_LEAD:
             return Quintic(t0, t_c, p0, v0, a0, point, vel, G)
@@ -200,10 +209,12 @@ class Hand:
         if from_rest or t_throw - t0 > LONG_DWELL * max(self.program.patterns[slot.pattern].dwell, promised):
             # thrown from rest: released where one push from the rest point ends (jp._heights for a held ball)
             self.release = self.ctrl.release_state(self.side, slot, self._rest_release(), t_throw=t_throw)
+            self.rested = True
             self.t_split = t_throw - self._push(self.release[1][2])
             self._rest(t0, self.release[1], self.t_split)
             return
         self.release = self.ctrl.release_state(self.side, slot, t_throw=t_throw)
+        self.rested = False
         p0, v0, a0 = self.seg.state(t0)
         self.release = self._release_for_carry(slot, p0, v0, t_throw - t0)
         self.t_split, bottom = self._bottom_of_scoop(p0, v0, a0, t0, t_throw)

@@ -5,7 +5,8 @@ servos. The servo arithmetic runs inside MuJoCo: each arm joint's actuator is a 
 is the actuator's activation, integrated from ctrl, so it ramps to the next tick's target instead of
 stepping. Into that target goes the feed-forward of a simplified forward dynamics: the torque
 M(q) qdd_d + c(q, qd) (mj_mulM on the step's mass matrix, plus qfrc_bias: gravity, Coriolis), the
-kv dt qdd_d that implicit damping adds, and kv qd_d, divided by kp, so that kp (act - q) - kv qd = tau_ff + kp (q_d - q) + kv (qd_d - qd).
+kv dt qdd_d that implicit damping adds, and kv qd_d, divided by kp, so that
+kp (act - q) - kv qd = tau_ff + kp (q_d - q) + kv (qd_d - qd).
 Joint targets come from the analytic inverse kinematics, solved once per planned path for all the ticks
 it covers (and 3 ms either side, for the velocity and acceleration). The per-tick Python is a handful of
 array operations; planning happens at state changes and when a catch estimate moves.

@@ -255,13 +255,12 @@ class Hand:
         """Where a throw of velocity v starts from rest: one push (jp.rest_push) back along v from the
         release, so the push is straight (a pass from rest does not swing out first to come back)."""
         x, y, z = self._rest_release()
-        size = self.program.patterns[self.program.slot(self.k).pattern].size
-        return np.array([x - REST_BACK, y, z]) - 0.5 * np.asarray(v) * jp.rest_push(v[2], size)
+        return np.array([x - REST_BACK, y, z]) - 0.5 * np.asarray(v) * self._push(v[2])
 
     def _rest_release(self):
         """Where beat k's throw is released when it is thrown from rest (whatever the ball arrived by)."""
-        slot = self.program.slot(self.k)
-        return jp.release_point(self.program.patterns[slot.pattern], self.side, None, self.value if self.throwing else 3)
+        pattern = self.program.patterns[self.program.slot(self.k).pattern]
+        return jp.release_point(pattern, self.side, None, self.value if self.throwing else 3)
 
     def _push(self, vz):
         return jp.rest_push(vz, self.program.patterns[self.program.slot(self.k).pattern].size)

@@ -207,3 +207,34 @@ def test_a_ball_caught_after_its_throw_time_is_thrown_late_not_blown_up():
     q = result.trace.arrays()["qpos"]
     assert np.isfinite(q).all() and np.abs(q).max() < 100
     assert kinds(result, "throw") and kinds(result, "catch")
+
+
+def _nearest_sample_error_deg(result, frame_times, every=5):
+    """The contract's bake check without Blender: each 5th frame's orientation against the trace's
+    nearest sample (the bake samples the frame times exactly; the check reads the 200 Hz trace)."""
+    t = result.trace.t[:result.trace.count]
+    q = result.trace.xquat[:result.trace.count]
+    worst = 0.0
+    for f in range(0, len(frame_times), every):
+        k = int(np.clip(np.searchsorted(t, frame_times[f]), 1, len(t) - 1))
+        near = k if frame_times[f] - t[k - 1] > 0.5 * (t[k] - t[k - 1]) else k - 1
+        dots = np.abs(np.einsum("bi,bi->b", q[near, 1:], result.frames.xquat[f, 1:]))
+        worst = max(worst, float(np.degrees(2 * np.arccos(np.clip(dots, 0, 1))).max()))
+    return worst
+
+
+def test_a_cascade_bake_stays_within_a_degree_of_the_trace_samples():
+    """Every body turns under 600 deg/s: finger and thumb close gently, the forearm matches a 2.6 m/s fall."""
+    frames = np.arange(0, 20 * 24 + 1) / 24
+    result = simulate(juggle.scenario(juggle.Settings(seconds=20.0, pattern="cascade")), 200.0, frames)
+    assert not kinds(result, "drop")
+    assert _nearest_sample_error_deg(result, frames) < 1.0
+
+
+def test_fingers_take_a_ball_gently_where_the_hand_matches_its_fall_and_quickly_where_it_does_not():
+    from active_motion.controllers.tasks.juggle_hand import GRIPS
+    for pattern, grip in (("cascade", "gentle"), ("fountain", "gentle"), ("shower", "quick"), ("441", "quick")):
+        scn = juggle.scenario(juggle.Settings(seconds=1.0, pattern=pattern))
+        hands = scn.controller.hands
+        assert {h.grip() for h in hands} == {GRIPS[grip]}, pattern
+    assert GRIPS["gentle"].rate < 600 < GRIPS["quick"].rate

@@ -12,7 +12,7 @@ from . import juggle_ik as ik
 from . import juggle_model
 from . import juggle_patterns as jp
 from .common import check_seconds
-from .juggle_control import FINGER_DEG, JuggleController
+from .juggle_control import JuggleController
 from .juggle_model import SEAT
 from .juggle_plan import flight, throw_velocity
 from .juggle_program import Program, hand_of
@@ -141,7 +141,7 @@ def start(model, data, ctrl, geo):
             data.qpos[model.jnt_qposadr[fingers]] = np.radians(HOLD_FINGERS)
         else:
             palm = np.array(jp.rest_point(side, ctrl.program.patterns[0].size))
-            data.qpos[model.jnt_qposadr[fingers]] = np.radians(FINGER_DEG["open"])
+            data.qpos[model.jnt_qposadr[fingers]] = np.radians(hand.grip().open)
             hand.start_empty(beat - 2, palm)
         data.qpos[ctrl.arm_qpos[side]] = ik.solve(geo, palm, side)[0]
     for ball, thrown, target in air:
@@ -159,7 +159,9 @@ def start(model, data, ctrl, geo):
     data.act[ctrl.act_adr] = data.qpos[ctrl.arm_qpos.ravel()] + bias / ctrl.kp
     data.ctrl[:] = 0.0
     for side in (0, 1):
-        ctrl.fingers(side, ctrl.hands[side].caught)
+        acts = ctrl.fingers_act[side]
+        data.act[model.actuator_actadr[acts]] = data.qpos[model.jnt_qposadr[model.actuator_trnid[acts, 0]]]
+        ctrl.hands[side].fingers(ctrl.hands[side].caught)
     ctrl.hist[:] = data.qpos[ctrl.ball_qpos].reshape(ctrl.nb, 3)
 
 

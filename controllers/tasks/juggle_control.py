@@ -25,8 +25,6 @@ RING = 512            # ticks of planned joint targets kept (5 s)
 DERIV = 0.003         # s either side of a tick for the planned joint velocity and acceleration
 FIT_SAMPLES = 3       # positions in the parabola fit (one per tick)
 FIT_DELAY = 0.015     # s after the release before a position counts as free flight
-#: open: a wall around the cup; closed: past where it meets a seated ball (~105), so the grip is the cap
-FINGER_DEG = {"open": 45.0, "closed": 125.0}
 CLEAR = 0.02          # m of clearance collision avoidance keeps between balls (each path is good to about 1 cm
 #: near the hands, and a 3-to-5 from the cascade into the shower passed 1 cm under an arriving ball)
 #: m below and above the catch height where the hand may meet a ball early or late, to catch it on time
@@ -87,6 +85,8 @@ class JuggleController:
         # 5 from rest left with 0.1 m/s less across, 10 cm off where it lands)
         self.kv_dt = self.kv * m.opt.timestep
         self.fingers_act = [[m.actuator(f"{f}_{s}").id for f in ("finger", "thumb")] for s in SIDES]
+        self.finger_adr = [m.actuator_actadr[a] for a in self.fingers_act]
+        self.finger_goal, self.finger_rate = [0.0, 0.0], [0.0, 0.0]
         balls = [m.body(f"ball_{i}").id for i in range(self.nb)]
         self.ball_body = np.array(balls)
         self.ball_qpos = np.array([m.jnt_qposadr[m.body_jntadr[b]] + i for b in balls for i in range(3)])
@@ -124,6 +124,7 @@ class JuggleController:
         self.hands[0].tick(t, t_next)
         self.hands[1].tick(t, t_next)
         self._servo(int(t / self.dt + 0.5) + 1)
+        self._fingers_tick()
 
     def _servo(self, k):
         """Set the arm servos to ramp to tick k's targets, feed-forward included (see the module doc).
@@ -183,9 +184,18 @@ class JuggleController:
         self.cart_acc[idx, side] = (p[2] - 2 * p[1] + p[0]) / DERIV ** 2
         self.filled[side] = k1
 
-    def fingers(self, side, closed):
-        angle = np.radians(FINGER_DEG["closed" if closed else "open"])
-        self.data.ctrl[self.fingers_act[side]] = angle
+    def fingers(self, side, angle, rate):
+        """Send the hand's finger and thumb set points toward `angle` (degrees) at `rate` (deg/s)."""
+        self.finger_goal[side] = np.radians(angle)
+        self.finger_rate[side] = np.radians(rate)
+
+    def _fingers_tick(self):
+        """Each set point (the activation) moves toward its goal at no more than its rate, and lands on it
+        at the tick's end."""
+        for side in (0, 1):
+            act = self._act[self.finger_adr[side]]
+            rate = self.finger_rate[side]
+            self._ctrl[self.fingers_act[side]] = np.clip((self.finger_goal[side] - act) / self.dt, -rate, rate)
 
     # ------------------------------------------------------------------ estimation and throws
     def predict(self, ball, slot):

@@ -12,6 +12,8 @@
 Phase correction is in the dwell: whenever the ball is caught, the carry ends on the beat's own time,
 so a late catch shortens the dwell and an early one lengthens it.
 """
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..fsm import Machine, State, Transition
@@ -23,8 +25,9 @@ STATES = ("meet", "decelerate", "accelerate", "follow")
 FOLLOW = 0.05         # s the hand follows the released ball (the paper's 0.05 s)
 FOLLOW_PULL = 15.0    # m/s^2 the hand slows in z while following: more than g, so the ball lifts off
 PASS_PULL = 60.0      # m/s^2: after a 1 the hand drops away, so the slow hop clears the cup
-OPEN_LEAD = 0.03      # s before release the fingers open, clear of the ball by the release (the notes: +-30 ms)
-CLOSE_LEAD = 0.02     # s before the catch the fingers start to close (they take ~40 ms to meet the ball)
+#: s before the catch the fingers start to close (GRIPS): a quick grip meets the ball ~40 ms later, a
+#: gentle one ~0.1 s later, the ball resting on the cup's lips meanwhile
+CLOSE_LEAD = 0.02
 STOP_REPLAN = 0.055   # s before the catch the meet stops re-planning (the notes: 50-60 ms)
 REPLAN_TOL = (5e-4, 1e-3)   # s, m: a new estimate closer than this keeps the plan
 REST_MOVE = 0.25      # s to carry a held ball to its rest point
@@ -42,6 +45,28 @@ VIA_ABOVE = 0.15      # m: a hand this far above the catch point of a pass gets 
 VIA_LEAD = 0.07       # s before the catch the hand is under the catch point
 VIA_DIP = 0.03        # m: how far under
 NOMINAL_FALL = -2.5   # m/s: the fall assumed for a ball not yet thrown
+
+
+@dataclass(frozen=True)
+class Grip:
+    """How finger and thumb move: their open and closed set points (degrees), the rate the set point moves
+    between them (deg/s) and how long before the release they start to open (s)."""
+    open: float
+    closed: float
+    rate: float
+    lead: float
+
+
+#: - gentle: where the hand meets the ball's fall in full, the ball arrives nearly at rest in the cup, and
+#:   finger and thumb close around it from walls leaning out 20 degrees at 350 deg/s. A step swung them
+#:   at 1700 deg/s: more than a 24 fps bake keeps within a degree of the 200 Hz trace (the contract's
+#:   check); at 350, with the palm's turn, under 600. They start to open 60 ms before the release: their
+#:   set point takes ~40 ms to come back to the ball. Closed is past where they meet a seated ball (~105)
+#:   by what makes the finger's pull the grip's cap (GRIP_TORQUE / kp, 13 degrees).
+#: - quick: where it does not (patterns with passes), the ball still moves in the cup: they snap shut from
+#:   wide open, and open 30 ms before the release (the notes: +-30 ms).
+GRIPS = {"gentle": Grip(70.0, 118.0, 350.0, 0.06), "quick": Grip(45.0, 125.0, 1e4, 0.03)}
+GRAB_RATE = 1e4       # deg/s: a grab (Hand._rest) closes at once, as fast as the servo swings the finger
 
 
 class Hand:
@@ -75,7 +100,7 @@ class Hand:
         palm = self.bottom(np.array([0.0, 0.0, REST_VZ]))
         self.seg = Quintic(0.0, 0.0, palm, np.zeros(3), np.zeros(3), palm, np.zeros(3), np.zeros(3))
         self.machine.force("decelerate", 0.0)
-        self.ctrl.fingers(self.side, True)
+        self.fingers(True)
         self._decide(0.0, from_rest=True)
         rest = self.seg.at(self.seg.t1)
         self.seg = Quintic(0.0, 0.0, rest, np.zeros(3), np.zeros(3), rest, np.zeros(3), np.zeros(3))
@@ -97,20 +122,31 @@ class Hand:
         if cur == "meet":
             self._track(t, t_next)
             if t_next + CLOSE_LEAD >= self.t_catch:
-                self.ctrl.fingers(self.side, True)
+                self.fingers(True)
         elif cur == "decelerate":
             self._confirm(t)
             if not self.throwing and t_next >= self.t_decide:
                 self._decide(t)
-        elif cur == "accelerate" and t_next + OPEN_LEAD >= self.t_release:
-            self.ctrl.fingers(self.side, False)
+        elif cur == "accelerate" and t_next + self.grip().lead >= self.t_release:
+            self.fingers(False)
+
+    def grip(self):
+        """How the fingers take the coming ball: gently where the hand meets its fall in full, else quickly
+        (GRIPS)."""
+        slot = self.program.slot(self.k)
+        full = jp.match(self.program.patterns[slot.pattern], slot.arrives) >= 1.0
+        return GRIPS["gentle" if full else "quick"]
+
+    def fingers(self, closed, grab=False):
+        grip = self.grip()
+        self.ctrl.fingers(self.side, grip.closed if closed else grip.open, GRAB_RATE if grab else grip.rate)
 
     # ------------------------------------------------------------------ meet
     def _enter_meet(self, t, after=None):
         after = self.k if after is None else after
         self.k, self.ball, self.caught, self.target = after + 2, None, False, None
         self.throwing = False
-        self.ctrl.fingers(self.side, False)
+        self.fingers(False)
         self.t_catch = np.inf
         self._track(t, max(self.seg.t1, t + self.ctrl.dt), force=True)
 
@@ -174,7 +210,7 @@ class Hand:
     # ------------------------------------------------------------------ decelerate
     def _enter_decelerate(self, t):
         self.caught = False
-        self.ctrl.fingers(self.side, True)
+        self.fingers(True)
         self._decide(t, from_catch=True)
 
     def _confirm(self, t):
@@ -266,7 +302,11 @@ class Hand:
         return jp.rest_push(vz, self.program.patterns[self.program.slot(self.k).pattern].size)
 
     def _rest(self, t0, v, until):
-        """Carry the ball to the bottom of the coming throw and hold it there (unless it is there already)."""
+        """Carry the ball to the bottom of the coming throw and hold it there (unless it is there already).
+
+        The fingers grab it: stopping it hard at the bottom swung a gently closing finger flat (the
+        ball's push and the finger's own weight beat the grip's cap), and the ball rolled out."""
+        self.fingers(True, grab=True)
         rest = self.bottom(v)
         p0, v0, a0 = self.seg.state(t0)
         if np.abs(p0 - rest).max() < 1e-6 and not v0.any():

@@ -179,6 +179,11 @@ def _paddle(spec, rig, palm, name, pos, axis, along, width, mass):
     a.target = name
     inertia = mass * FINGER_LENGTH ** 2 / 3 + FINGER_ARMATURE
     kp, kv = gains(inertia, FINGER_WN, 1.0)
+    # the set point is the activation, integrated from ctrl (a rate), so it moves at the grip's pace
+    # (juggle_hand.GRIPS) instead of stepping
+    a.dyntype = mujoco.mjtDyn.mjDYN_INTEGRATOR
+    a.actlimited = mujoco.mjtLimited.mjLIMITED_TRUE
+    a.actrange = FINGER_RANGE
     a.gainprm[0] = kp
     a.biastype = mujoco.mjtBias.mjBIAS_AFFINE
     a.biasprm[1], a.biasprm[2] = -kp, -kv

@@ -26,9 +26,11 @@ from . import siteswap
 NAMED = {"cascade": "3", "shower": "51", "fountain": "4440"}
 #: name: (beat s, dwell s). The hand reverses the ball's g F of velocity within the dwell, scooping about
 #: g F D / 8 deep; Juggling Lab's cascade (F 0.59 s, D 0.45 s) would scoop 32 cm, past the arm's reach
-#: at that height, so the dwell ratio here is 0.5 (a 17 cm scoop) at 3.7 throws/s. The shower is faster
-#: so its 5s stay about 1 m high; the fountain's 4s rise 0.5 m.
-TIMING = {"cascade": (0.27, 0.27), "shower": (0.22, 0.18), "fountain": (0.24, 0.24)}
+#: at that height, so the dwell ratio here is 0.5 (a 16 cm scoop) at 3.8 throws/s: its 3s fall 2.6 m/s
+#: into the hand, whose forearm turns under 600 deg/s matching them (at 0.27 s, 2.7 m/s and 615 deg/s:
+#: more than a 24 fps bake keeps within a degree of the 200 Hz trace). The shower is faster so its 5s
+#: stay about 1 m high; the fountain's 4s rise 0.5 m.
+TIMING = {"cascade": (0.26, 0.26), "shower": (0.22, 0.18), "fountain": (0.24, 0.24)}
 DEFAULT_TIMING = (0.26, 0.26)
 #: a siteswap without 1s whose highest throw is a named pattern's takes that pattern's timing, so its highest
 #: throws fly as the name's do (a 4-ball fountain, 4, keeps going on the fountain's, not on 0.26 s)

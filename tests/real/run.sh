@@ -138,10 +138,7 @@ bake() {  # bake NAME ARGS...: blender -b -c active_motion bake ARGS..., log in 
 }
 # checks known to fail while their issue is open: reported on every run as KNOWN (with the issue), never
 # hidden; one that starts to pass is reported too, so it can leave this list
-declare -A KNOWN_OPEN=(
-  [juggle-default/check-blend]="issue 6: the juggler's fingers and forearms turn faster than 600 deg/s, so the bake \
-(sampled at the frame times) differs by more than 1 degree from the trace's nearest 200 Hz sample"
-)
+declare -A KNOWN_OPEN=()
 judge() {  # judge NAME TASK: check.py trace and blend on $OUT/NAME.npz and .blend
   local name=$1 task=$2 verb
   for verb in trace blend; do

@@ -85,7 +85,8 @@ class JuggleController:
         # 5 from rest left with 0.1 m/s less across, 10 cm off where it lands)
         self.kv_dt = self.kv * m.opt.timestep
         self.fingers_act = [[m.actuator(f"{f}_{s}").id for f in ("finger", "thumb")] for s in SIDES]
-        self.finger_adr = [m.actuator_actadr[a] for a in self.fingers_act]
+        # (actuator, activation address) of finger and thumb, as ints: the tick reads them one by one
+        self.finger_pairs = [[(int(a), int(m.actuator_actadr[a])) for a in side] for side in self.fingers_act]
         self.finger_goal, self.finger_rate = [0.0, 0.0], [0.0, 0.0]
         balls = [m.body(f"ball_{i}").id for i in range(self.nb)]
         self.ball_body = np.array(balls)
@@ -192,10 +193,11 @@ class JuggleController:
     def _fingers_tick(self):
         """Each set point (the activation) moves toward its goal at no more than its rate, and lands on it
         at the tick's end."""
+        act, ctrl, dt = self._act, self._ctrl, self.dt
         for side in (0, 1):
-            act = self._act[self.finger_adr[side]]
-            rate = self.finger_rate[side]
-            self._ctrl[self.fingers_act[side]] = np.clip((self.finger_goal[side] - act) / self.dt, -rate, rate)
+            goal, rate = self.finger_goal[side], self.finger_rate[side]
+            for a, adr in self.finger_pairs[side]:
+                ctrl[a] = min(rate, max(-rate, (goal - act[adr]) / dt))
 
     # ------------------------------------------------------------------ estimation and throws
     def predict(self, ball, slot):

@@ -105,8 +105,9 @@ def test_a_shower_keeps_going_one_hand_high_every_throw_crossing():
     assert high >= 2 * low and low > 0.0      # 5s high from one hand, 1s that hop from the other
 
 
-@pytest.mark.parametrize("pattern, balls", [("423", 3), ("4", 4)])
-def test_a_siteswap_with_holds_and_the_four_ball_fountain_keep_going(pattern, balls):
+@pytest.mark.parametrize("pattern, balls", [("423", 3), ("4", 4), ("552", 4), ("5", 5)])
+def test_siteswaps_with_holds_fast_fives_and_four_or_five_balls_keep_going(pattern, balls):
+    """552's and the 5-ball cascade's 5s fall faster than the hand matches (juggle_patterns.MATCH_TOP)."""
     result = simulate(juggle.scenario(juggle.Settings(seconds=30.0, pattern=pattern)))
     assert result.trace.arrays()["sig_ball_pos"].shape[1] == balls
     assert not kinds(result, "drop") and not kinds(result, "collision")

@@ -12,8 +12,8 @@ from . import juggle_ik as ik
 from . import juggle_model
 from . import juggle_patterns as jp
 from .common import check_seconds
-from .juggle_control import JuggleController
-from .juggle_model import SEAT
+from .juggle_control import AVOID_SHIFTS, CLEAR, JuggleController
+from .juggle_model import BALL_RADIUS, SEAT
 from .juggle_plan import flight, throw_velocity
 from .juggle_program import Program, hand_of
 
@@ -144,11 +144,13 @@ def start(model, data, ctrl, geo):
             data.qpos[model.jnt_qposadr[fingers]] = np.radians(hand.grip().open)
             hand.start_empty(beat - 2, palm)
         data.qpos[ctrl.arm_qpos[side]] = ik.solve(geo, palm, side)[0]
+    placed = []
     for ball, thrown, target in air:
         lift = np.array([0, 0, SEAT])
         pat = ctrl.program.patterns[thrown.pattern]
         p0 = np.array(jp.release_point(pat, hand_of(thrown.k), thrown.value, thrown.value)) + lift
-        v0 = throw_velocity(p0, np.array(target.catch_point) + lift, target.catch_time - thrown.t, dt)
+        p0, v0 = _clear_start(placed, p0, thrown, np.array(target.catch_point) + lift, target.catch_time, dt)
+        placed.append((thrown.t, p0, v0, target.catch_time))
         tau = -thrown.t
         _place(model, data, ctrl, ball, flight(p0, v0, tau, dt), v0 + np.array([0, 0, -9.81]) * tau)
         ctrl.planned[ball] = (thrown.t, p0, v0)
@@ -163,6 +165,28 @@ def start(model, data, ctrl, geo):
         data.act[model.actuator_actadr[acts]] = data.qpos[model.jnt_qposadr[model.actuator_trnid[acts, 0]]]
         ctrl.hands[side].fingers(ctrl.hands[side].caught)
     ctrl.hist[:] = data.qpos[ctrl.ball_qpos].reshape(ctrl.nb, 3)
+
+
+def _clear_start(placed, p0, thrown, catch, t_catch, dt):
+    """(release, velocity) of a ball in the air at the start: its throw as planned, or moved along x as
+    collision avoidance moves a throw (juggle_control.avoid) where it would pass a ball already placed
+    closer than two radii plus the clearance (two 5s of the 5-ball cascade's start met at their peaks)."""
+    best = None
+    for k in (0,) + AVOID_SHIFTS:
+        p = p0 + np.array([k * BALL_RADIUS, 0.0, 0.0])
+        v = throw_velocity(p, catch, t_catch - thrown.t, dt)
+        gap = min((_gap((thrown.t, p, v, t_catch), other, dt) for other in placed), default=np.inf)
+        if gap >= 2 * BALL_RADIUS + CLEAR:
+            return p, v
+        if best is None or gap > best[0]:
+            best = (gap, p, v)
+    return best[1], best[2]
+
+
+def _gap(a, b, dt):
+    """The closest two flights (throw time, release, velocity, catch time) come after the start."""
+    ts = np.linspace(0.0, min(a[3], b[3]), 60)
+    return float(np.linalg.norm(flight(a[1], a[2], ts - a[0], dt) - flight(b[1], b[2], ts - b[0], dt), axis=1).min())
 
 
 def _place(model, data, ctrl, ball, pos, vel):

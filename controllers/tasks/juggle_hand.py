@@ -177,6 +177,7 @@ class Hand:
         t_c = max(t_c, t_from + MIN_MEET)     # a ball (nearly) past its catch: no path of no length
         # a short meet matches only part of the fall: matching it all would throw the hand up first
         share = jp.match(prog.patterns[slot.pattern], slot.arrives) * min(1.0, (t_c - t_from) / MEET_FULL)
+        share = min(share, jp.MATCH_TOP / max(abs(vel[2]), jp.MATCH_TOP))
         vel = [v * share for v in vel]
         self.target = (t_c, point, vel)
         self.t_catch = t_c

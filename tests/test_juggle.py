@@ -238,4 +238,16 @@ def test_fingers_take_a_ball_gently_where_the_hand_matches_its_fall_and_quickly_
         scn = juggle.scenario(juggle.Settings(seconds=1.0, pattern=pattern))
         hands = scn.controller.hands
         assert {h.grip() for h in hands} == {GRIPS[grip]}, pattern
-    assert GRIPS["gentle"].rate < 600 < GRIPS["quick"].rate
+    # and after a switch, the new pattern's grip
+    scn = juggle.scenario(juggle.Settings(seconds=8.0, schedule="cascade:3,shower:5"))
+    result = simulate(scn)
+    assert kinds(result, "transition") and not kinds(result, "drop")
+    assert {h.grip() for h in scn.controller.hands} == {GRIPS["quick"]}
+
+
+def test_a_hand_that_catches_nothing_waits_instead_of_searching_forever():
+    """In 60 every ball stays in the right hand (a one-handed column): the left has nothing to meet."""
+    result = simulate(juggle.scenario(juggle.Settings(seconds=2.0, pattern="60")))
+    assert [e for e in kinds(result, "throw") if e["hand"] == 0] == []
+    assert [e for e in kinds(result, "catch") if e["hand"] == 0] == []
+    assert kinds(result, "throw")

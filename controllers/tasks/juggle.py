@@ -141,8 +141,8 @@ def start(model, data, ctrl, geo):
             data.qpos[model.jnt_qposadr[fingers]] = np.radians(HOLD_FINGERS)
         else:
             palm = np.array(jp.rest_point(side, ctrl.program.patterns[0].size))
-            data.qpos[model.jnt_qposadr[fingers]] = np.radians(hand.grip().open)
             hand.start_empty(beat - 2, palm)
+            data.qpos[model.jnt_qposadr[fingers]] = np.radians(hand.grip().open)
         data.qpos[ctrl.arm_qpos[side]] = ik.solve(geo, palm, side)[0]
     placed = []
     for ball, thrown, target in air:
@@ -161,6 +161,8 @@ def start(model, data, ctrl, geo):
     data.act[ctrl.act_adr] = data.qpos[ctrl.arm_qpos.ravel()] + bias / ctrl.kp
     data.ctrl[:] = 0.0
     for side in (0, 1):
+        # finger and thumb set points start where the fingers are, and close at the grip's own pace: the
+        # ball placed in a hand is seated already, so it needs no grab (Hand._rest asked for one)
         acts = ctrl.fingers_act[side]
         data.act[model.actuator_actadr[acts]] = data.qpos[model.jnt_qposadr[model.actuator_trnid[acts, 0]]]
         ctrl.hands[side].fingers(ctrl.hands[side].caught)

@@ -7,8 +7,8 @@
 - decelerate and accelerate (ball in hand): one quintic from the catch to the release, which reverses
   the ball's fall and delivers the throw's velocity at the release point on the beat; it is split where
   its vertical velocity changes sign. Entering accelerate, collision avoidance checks the throw.
-- follow: the finger and thumb open at the release and the hand follows the ball for 0.05 s in x and y
-  while it slows in z, so nothing touches the departing ball.
+- follow: the finger and thumb, opening since just before the release (Grip.lead), are clear of the
+  ball, and the hand follows it for 0.05 s in x and y while it slows in z, so nothing touches it.
 Phase correction is in the dwell: whenever the ball is caught, the carry ends on the beat's own time,
 so a late catch shortens the dwell and an early one lengthens it.
 """
@@ -18,6 +18,7 @@ import numpy as np
 
 from ..fsm import Machine, State, Transition
 from . import juggle_patterns as jp
+from . import siteswap
 from .juggle_model import SEAT, SIDES
 from .juggle_plan import G, Axes, Chain, Quintic
 
@@ -57,8 +58,9 @@ class Grip:
     lead: float
 
 
-#: - gentle: where the hand meets the ball's fall in full, the ball arrives nearly at rest in the cup, and
-#:   finger and thumb close around it from walls leaning out 20 degrees at 350 deg/s. A step swung them
+#: - gentle: where the hands meet the balls' fall in full (patterns without passes), a ball arrives nearly at
+#:   rest in the cup, and finger and thumb close around it from walls leaning out 20 degrees at 350 deg/s.
+#:   A step swung them
 #:   at 1700 deg/s: more than a 24 fps bake keeps within a degree of the 200 Hz trace (the contract's
 #:   check); at 350, with the palm's turn, under 600. They start to open 60 ms before the release: their
 #:   set point takes ~40 ms to come back to the ball. Closed is past where they meet a seated ball (~105)
@@ -131,8 +133,10 @@ class Hand:
             self.fingers(False)
 
     def grip(self):
-        """How the fingers take the coming ball: gently where the hand meets its fall in full, else quickly
-        (GRIPS)."""
+        """How the fingers take the coming ball: gently in a pattern whose hands meet its fall in full (no
+        passes: juggle_patterns.match), else quickly (GRIPS). A fall past juggle_patterns.MATCH_TOP is
+        met at that speed, and still gently (522 and 552 keep every ball with either grip, 40 s at eight
+        juggler heights)."""
         slot = self.program.slot(self.k)
         full = jp.match(self.program.patterns[slot.pattern], slot.arrives) >= 1.0
         return GRIPS["gentle" if full else "quick"]
@@ -153,8 +157,14 @@ class Hand:
     def _track(self, t, t_from, force=False):
         """Aim at the ball for beat k: its fitted flight, its planned flight, or the beat's nominal catch."""
         prog = self.program
-        while not prog.will_land(self.k):
-            self.k += 2
+        k = self.k
+        for _ in range(siteswap.MAX_THROW + 1):
+            if prog.will_land(k):
+                break
+            k += 2
+        else:
+            return     # nothing comes to this hand (the left in 60, a one-handed column): it waits as it is
+        self.k = k
         slot = prog.slot(self.k)
         if slot.ball is not None and slot.catch_time is None:
             return     # held from an earlier beat: never the case after a throw

@@ -76,8 +76,9 @@ REST_PEAK = 46.0
 #: left hand has 0.26 s to meet a 5 falling at 3.6 m/s). Measured over juggler heights 1.70-1.85 m: 441 and
 #: 531 keep every ball at 0.75-0.8 but not at 0.9 or 0.7; the shower, whose passes are tight, only at 0.7.
 CATCH_MATCH = {"default": 1.0, "with passes": 0.8, "tight passes": 0.7}
-#: m/s: the fastest fall the hand matches; a faster ball is met at this speed, the soft cup and the fingers
-#: taking the rest. Matching a 5's 5 m/s fall sent the hand on a climb above the catch point that it had no
+#: m/s: the fastest fall the hand matches; a faster ball is met with its velocity scaled down to this fall
+#: (and without the line-up of a full match, juggle_hand._meet_path), the soft cup and the fingers taking
+#: the rest. Matching a 5's 5 m/s fall sent the hand on a climb above the catch point that it had no
 #: time for after its own throw. Measured over juggler heights 1.70-1.85 m, 40 s: at 3.8, 522 and 552 keep
 #: every ball at 8 of 8 heights and the 5-ball 5 at 7 (with no cap 552 and 5 dropped within 3 s, and 522
 #: at 4 heights); at 4.2, 552 and 5 dropped within 4 s at most heights, and at 3.6-3.7 the 5-ball 5 did.

@@ -59,12 +59,11 @@ class Grip:
 
 
 #: - gentle: where the hands meet the balls' fall in full (patterns without passes), a ball arrives nearly at
-#:   rest in the cup, and finger and thumb close around it from walls leaning out 20 degrees at 350 deg/s.
-#:   A step swung them
-#:   at 1700 deg/s: more than a 24 fps bake keeps within a degree of the 200 Hz trace (the contract's
-#:   check); at 350, with the palm's turn, under 600. They start to open 60 ms before the release: their
-#:   set point takes ~40 ms to come back to the ball. Closed is past where they meet a seated ball (~105)
-#:   by what makes the finger's pull the grip's cap (GRIP_TORQUE / kp, 13 degrees).
+#:   rest in the cup, and finger and thumb close around it from walls leaning out 20 degrees at 350 deg/s. A
+#:   step swung them at 1700 deg/s: more than a 24 fps bake keeps within a degree of the 200 Hz trace (the
+#:   contract's check); at 350, with the palm's turn, under 600. They start to open 60 ms before the release:
+#:   their set point takes ~40 ms to come back to the ball. Closed is past where they meet a seated ball
+#:   (~105) by what makes the finger's pull the grip's cap (GRIP_TORQUE / kp, 13 degrees).
 #: - quick: where it does not (patterns with passes), the ball still moves in the cup: they snap shut from
 #:   wide open, and open 30 ms before the release (the notes: +-30 ms).
 GRIPS = {"gentle": Grip(70.0, 118.0, 350.0, 0.06), "quick": Grip(45.0, 125.0, 1e4, 0.03)}

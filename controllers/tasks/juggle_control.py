@@ -227,17 +227,24 @@ class JuggleController:
         tau = min(max(due, early if early is not None else 0.0), late)
         return t_ref + tau, flight_point(p, v, tau, self.step_dt), flight_speed(v, tau)
 
-    def release_state(self, side, slot, at=None, shift=0.0, t_throw=None):
+    def release_state(self, side, slot, at=None, shift=0.0, t_throw=None, rested=False):
         """Palm position, velocity and acceleration at the release of the throw on `slot`: at the pattern's
         release point or at `at` where the carry puts it, moved `shift` in x (collision avoidance), thrown
-        at the beat's time or at `t_throw` (a ball caught too late to throw on time)."""
+        at the beat's time or at `t_throw` (a ball caught too late to throw on time).
+
+        The palm arrives falling with gravity's acceleration, as the ball will (the meet's mirror), so the
+        cup stops pushing at the release itself. Arriving at zero acceleration, it went on pushing the ball
+        for some 25 ms into the follow, and a 5 left the hand off its line. A 1 (the hand drops away after
+        it, PASS_PULL) and a throw from rest (`rested`: its push, juggle_patterns.rest_push, is timed for a
+        path that ends at zero acceleration) arrive at zero."""
         p = self.program.patterns[slot.pattern]
         pos = np.array(jp.release_point(p, side, slot.arrives, slot.value) if at is None else at, dtype=float)
         pos[0] += shift
         target = self.program.slot(slot.k + slot.value)
         lift = np.array([0.0, 0.0, SEAT])
         span = target.catch_time - (self.program.throw_time(slot.k) if t_throw is None else t_throw)
-        return pos, throw_velocity(pos + lift, np.array(target.catch_point) + lift, span, self.step_dt), np.zeros(3)
+        acc = np.zeros(3) if rested or slot.value == 1 else G.copy()
+        return pos, throw_velocity(pos + lift, np.array(target.catch_point) + lift, span, self.step_dt), acc
 
     def avoid(self, side, slot, release):
         """Collision avoidance: 0, or the x shift of the release that clears every ball in the air.

@@ -45,6 +45,8 @@ LINE_UP = 0.05        # s before the catch the hand is under the ball's line, mo
 VIA_ABOVE = 0.15      # m: a hand this far above the catch point of a pass gets under it first
 VIA_LEAD = 0.07       # s before the catch the hand is under the catch point
 VIA_DIP = 0.03        # m: how far under
+VIA_ACROSS = 0.5      # of the way across a meet from above goes by then (_meet_path)
+ABOVE_MARGIN = 0.02   # m: a palm closer than this under the ball's underside counts as above it (_from_above)
 NOMINAL_FALL = -2.5   # m/s: the fall assumed for a ball not yet thrown
 
 
@@ -191,16 +193,29 @@ class Hand:
         self.target = (t_c, point, vel)
         self.t_catch = t_c
         p0, v0, a0 = self.seg.state(t_from)
-        self.seg = self._meet_path(t_from, t_c, p0, v0, a0, np.array(point), np.array(vel), slot.arrives == 1,
-                                   share >= 1.0)
+        point, vel, pass_ = np.array(point), np.array(vel), slot.arrives == 1
+        self.seg = self._meet_path(t_from, t_c, p0, v0, a0, point, vel, pass_, share >= 1.0)
+        if est is not None and not pass_ and p0[2] - point[2] >= VIA_ABOVE and self._from_above(est, t_from):
+            self.seg = self._meet_path(t_from, t_c, p0, v0, a0, point, vel, pass_, share >= 1.0, above=True)
         self.ctrl.plan(self.side, self.seg, t_from)
 
-    def _meet_path(self, t0, t_c, p0, v0, a0, point, vel, pass_, full):
+    def _from_above(self, est, t_from):
+        """Whether the planned meet comes down on the ball (est: its catch time, centre and velocity): the
+        palm anywhere above ABOVE_MARGIN under the ball's underside before the line-up. After a fast throw
+        the hand is high over the next, slower ball (53: a 5, then a 3 for the same hand 0.26 s later),
+        and dropping straight to the catch it ran alongside the ball and struck it with the fingers."""
+        t_c, centre, v = est
+        taus = np.linspace(LINE_UP, max(LINE_UP, t_c - t_from), 10)
+        under = centre[2] - v[2] * taus + 0.5 * G[2] * taus ** 2 - SEAT
+        return bool(np.any(self.seg.at(t_c - taus)[:, 2] > under - ABOVE_MARGIN))
+
+    def _meet_path(self, t0, t_c, p0, v0, a0, point, vel, pass_, full, above=False):
         """A quintic to the catch. A meet that matches the ball's velocity in full (`full`) lines up under
         the ball first (_lined_up); one for a pass (a 1) seen from high above is two quintics: first down
         under the catch point, then up to it, so the hand does not come down on the low ball on its way
-        across."""
-        if full and not pass_:
+        across. So is one that would come down on the ball (`above`, _from_above), its first quintic going
+        only VIA_ACROSS of the way across, so the hand drops clear of the ball beside it."""
+        if full and not pass_ and not above:
             start = t_c - MEET_LONG
             if start - t0 < MEET_FULL:
                 return _lined_up(t0, t_c, p0, v0, a0, point, vel)
@@ -210,9 +225,11 @@ class Hand:
             wait = Quintic(t0, start, p0, v0, a0, point, np.zeros(3), np.zeros(3))
             return Chain(wait, _lined_up(start, t_c, point, np.zeros(3), np.zeros(3), point, vel))
         t_via = t_c - VIA_LEAD
-        if not pass_ or p0[2] - point[2] < VIA_ABOVE or t_via - t0 < VIA_LEAD:
+        if not (pass_ or above) or p0[2] - point[2] < VIA_ABOVE or t_via - t0 < VIA_LEAD:
             return Quintic(t0, t_c, p0, v0, a0, point, vel, G)
         via = point - np.array([0.0, 0.0, VIA_DIP])
+        if above:
+            via[:2] = p0[:2] + VIA_ACROSS * (point[:2] - p0[:2])
         via_v = np.array([vel[0], vel[1], 0.0])
         first = Quintic(t0, t_via, p0, v0, a0, via, via_v, np.zeros(3))
         return Chain(first, Quintic(t_via, t_c, via, via_v, np.zeros(3), point, vel, G))
@@ -254,7 +271,8 @@ class Hand:
         promised = t_throw - slot.catch_time if slot.catch_time is not None else 0.0
         if from_rest or t_throw - t0 > LONG_DWELL * max(self.program.patterns[slot.pattern].dwell, promised):
             # thrown from rest: released where one push from the rest point ends (jp._heights for a held ball)
-            self.release = self.ctrl.release_state(self.side, slot, self._rest_release(), t_throw=t_throw)
+            self.release = self.ctrl.release_state(self.side, slot, self._rest_release(), t_throw=t_throw,
+                                                   rested=True)
             self.rested = True
             self.t_split = t_throw - self._push(self.release[1][2])
             self._rest(t0, self.release[1], self.t_split)
@@ -333,7 +351,8 @@ class Hand:
         slot = self.program.slot(self.k)
         shift = self.ctrl.avoid(self.side, slot, self.release)
         if shift:
-            self.release = self.ctrl.release_state(self.side, slot, self.release[0], shift, self.t_release)
+            self.release = self.ctrl.release_state(self.side, slot, self.release[0], shift, self.t_release,
+                                                   rested=self.rested)
         p0, v0, a0 = self.seg.state(self.t_split)
         self.seg = Quintic(self.t_split, self.t_release, p0, v0, a0, *self.release)
         self.ctrl.plan(self.side, self.seg, self.t_split)

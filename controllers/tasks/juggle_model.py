@@ -40,9 +40,11 @@ CHARACTER = "Juggler"
 SIDES = ("left", "right")   # hand 0 is the left, 1 the right (the contract's order)
 #: arm joint: (kind for strength and range, natural frequency rad/s, damping ratio). kp = I wn^2 with I the
 #: distal chain's inertia; brisk enough to follow a throw that lasts a tenth of a second, the feed-forward
-#: carrying most of the torque so the gains only correct errors
-ARM_SERVOS = {"shoulder_flex": ("shoulder", 30.0, 1.0), "shoulder_abd": ("shoulder", 30.0, 1.0),
-              "shoulder_rot": ("shoulder", 30.0, 1.0), "elbow": ("elbow", 35.0, 1.0), "wrist": ("wrist", 40.0, 1.0)}
+#: carrying most of the torque so the gains only correct errors. At 30-40 rad/s the palm's sideways speed
+#: at a 5's release was 0.06 m/s off the plan, a 7 cm miss after its 1 s flight; at 45-55 the 5-ball
+#: cascade and 55500 keep their balls 40 s at 6 and 7 of 8 heights instead of 3 and 4 (38-60 do as well)
+ARM_SERVOS = {"shoulder_flex": ("shoulder", 45.0, 1.0), "shoulder_abd": ("shoulder", 45.0, 1.0),
+              "shoulder_rot": ("shoulder", 45.0, 1.0), "elbow": ("elbow", 50.0, 1.0), "wrist": ("wrist", 55.0, 1.0)}
 ARM_JOINTS = tuple(ARM_SERVOS)
 FINGER_WN = 60.0        # finger and thumb close in about 30 ms
 FINGER_ARMATURE = 1e-5  # kg m^2: a light paddle, so the 0.15 N m grip swings it in ~40 ms

@@ -3,10 +3,12 @@
 - meet: the hand rises to the falling ball and meets it at the catch height with the ball's velocity
   and gravity's acceleration, so the ball settles into the cup instead of bouncing; it lines up under
   the ball's path a little before, so no lip strikes the ball as the cup closes in. The catch is
-  re-planned every control tick from the ball's fitted parabola until `STOP_REPLAN` before it.
+  re-planned every control tick from the ball's fitted parabola until `STOP_REPLAN` before it. A hand
+  high above the ball (just after a fast throw of its own) drops beside the ball first (_from_above).
 - decelerate and accelerate (ball in hand): one quintic from the catch to the release, which reverses
-  the ball's fall and delivers the throw's velocity at the release point on the beat; it is split where
-  its vertical velocity changes sign. Entering accelerate, collision avoidance checks the throw.
+  the ball's fall and delivers the throw's velocity at the release point on the beat, the palm falling
+  there with gravity's acceleration so the ball leaves it at once; it is split where its vertical
+  velocity changes sign. Entering accelerate, collision avoidance checks the throw.
 - follow: the finger and thumb, opening since just before the release (Grip.lead), are clear of the
   ball, and the hand follows it for 0.05 s in x and y while it slows in z, so nothing touches it.
 Phase correction is in the dwell: whenever the ball is caught, the carry ends on the beat's own time,
@@ -46,7 +48,7 @@ VIA_ABOVE = 0.15      # m: a hand this far above the catch point of a pass gets 
 VIA_LEAD = 0.07       # s before the catch the hand is under the catch point
 VIA_DIP = 0.03        # m: how far under
 VIA_ACROSS = 0.5      # of the way across a meet from above goes by then (_meet_path)
-ABOVE_MARGIN = 0.02   # m: a palm closer than this under the ball's underside counts as above it (_from_above)
+ABOVE_MARGIN = 0.02   # m: a palm less than this below where it would hold the ball is above it (_from_above)
 NOMINAL_FALL = -2.5   # m/s: the fall assumed for a ball not yet thrown
 
 
@@ -201,9 +203,10 @@ class Hand:
 
     def _from_above(self, est, t_from):
         """Whether the planned meet comes down on the ball (est: its catch time, centre and velocity): the
-        palm anywhere above ABOVE_MARGIN under the ball's underside before the line-up. After a fast throw
-        the hand is high over the next, slower ball (53: a 5, then a 3 for the same hand 0.26 s later),
-        and dropping straight to the catch it ran alongside the ball and struck it with the fingers."""
+        palm, anywhere before the line-up, less than ABOVE_MARGIN below where it would hold the ball then
+        (the ball's centre less SEAT). After a fast throw the hand is high over the next, slower ball (53:
+        a 5, then a 3 for the same hand 0.26 s later), and dropping straight to the catch it ran
+        alongside the ball and struck it with the fingers."""
         t_c, centre, v = est
         taus = np.linspace(LINE_UP, max(LINE_UP, t_c - t_from), 10)
         under = centre[2] - v[2] * taus + 0.5 * G[2] * taus ** 2 - SEAT

@@ -17,7 +17,7 @@ import numpy as np
 from . import juggle_ik as ik
 from . import juggle_patterns as jp
 from .juggle_events import Recorder
-from .juggle_hand import Hand
+from .juggle_hand import FOLLOW, Hand, follow_path
 from .juggle_model import ARM_JOINTS, BALL_MASS, BALL_RADIUS, SEAT, SIDES
 from .juggle_plan import G, ParabolaFit, descent_time, flight, flight_point, flight_speed, throw_velocity
 
@@ -31,8 +31,13 @@ CLEAR = 0.02          # m of clearance collision avoidance keeps between balls (
 CATCH_BAND = (-0.06, 0.08)
 #: the release shifts collision avoidance tries, in ball radii along x: the paper's two radii, forward or
 #: back, then three where two do not clear (a cascade's last 3 and the fountain's first 4 at the switch),
-#: but not for a throw from rest: three or four swing 423's first throw too far forward
+#: but not for a throw from rest: three or four swing 423's first throw too far forward (and 4413's), unless
+#: the palm would strike a ball after a 5 or higher at two (35's first 5 rose through the 3 at its top)
 AVOID_SHIFTS = (2, -2, 3, -3)
+#: m between the palm's centre (its seat) and any ball in the air while the palm follows a throw: the cup's
+#: lips reach 5 cm out, a ball's surface 3.5 cm in
+HAND_CLEAR = 0.09
+FOLLOW_TAUS = np.linspace(0.0, FOLLOW, 6)   # s into the follow where the palm's clearance is checked
 CATCH_OVER_TOP = 0.02  # m: how far over juggle_patterns.Z_CATCH_TOP an early ball may be met
 
 
@@ -251,33 +256,48 @@ class JuggleController:
 
         The ballistic equations give the new ball's flight and each free ball's until it is caught; if
         they pass closer than two radii, the release moves by twice the ball radius in x (the paper's
-        law), forward or back, whichever clears, else whichever clears more."""
+        law), forward or back, whichever clears, else whichever clears more. The palm's follow must clear
+        them too (HAND_CLEAR): after a fast throw it rises through where a crossing ball tops out."""
         t0 = self.hands[side].t_release
         taus = np.linspace(0.0, self.program.slot(slot.k + slot.value).catch_time - t0, 30)
         others = [(self.planned[b], self.rec.catch_due.get(b, np.inf)) for b in range(self.nb)
                   if b != self.hands[side].ball and self.rec.holder[b] < 0 and b in self.planned]
         if not others:
             return 0.0
-        lift = np.array([0.0, 0.0, SEAT])
+        rested = self.hands[side].rested
 
         def clearance(shift):
-            pos, vel, _ = release if not shift else self.release_state(side, slot, release[0], shift, t0)
-            mine = flight(pos + lift, vel, taus, self.step_dt)
-            worst = np.inf
-            for (t_ref, p, v), due in others:
-                live = t0 + taus < due
-                if live.any():
-                    gap = np.linalg.norm(mine - flight(p, v, t0 + taus - t_ref, self.step_dt), axis=1)
-                    worst = min(worst, gap[live].min())
-            return worst
+            state = release if not shift else self.release_state(side, slot, release[0], shift, t0, rested)
+            return self._clearance(state, slot.value, t0, taus, others)
 
-        if clearance(0.0) >= 2 * BALL_RADIUS + CLEAR:
+        if min(clearance(0.0)) >= 0.0:
             return 0.0
         self.rec.avoided(t0, self.hands[side].ball)
-        tries = [k * BALL_RADIUS for k in (AVOID_SHIFTS[:2] if self.hands[side].rested else AVOID_SHIFTS)]
+        tries = [k * BALL_RADIUS for k in (AVOID_SHIFTS[:2] if rested else AVOID_SHIFTS)]
         scores = [clearance(x) for x in tries]
-        good = [x for x, c in zip(tries, scores) if c >= 2 * BALL_RADIUS + CLEAR]
-        return good[0] if good else tries[int(np.argmax(scores))]
+        good = [x for x, c in zip(tries, scores) if min(c) >= 0.0]
+        if not good and rested and slot.value >= 5 and all(c[1] < 0.0 for c in scores):
+            # the palm would strike a ball at two radii either way: a throw from rest may move further
+            good = [k * BALL_RADIUS for k in AVOID_SHIFTS[2:] if min(clearance(k * BALL_RADIUS)) >= 0.0]
+        return good[0] if good else tries[int(np.argmax([c[0] for c in scores]))]
+
+    def _clearance(self, release, value, t0, taus, others):
+        """(ball, palm) margins: how far beyond two radii and CLEAR the new ball's flight, and beyond
+        HAND_CLEAR the palm's follow after it, keep from every other ball in the air (negative: too close)."""
+        lift = np.array([0.0, 0.0, SEAT])
+        mine = flight(release[0] + lift, release[1], taus, self.step_dt)
+        palm = follow_path(t0, release, value).at(t0 + FOLLOW_TAUS) + lift
+        ball_gap = hand_gap = np.inf
+        for (t_ref, p, v), due in others:
+            live = t0 + taus < due
+            if live.any():
+                gap = np.linalg.norm(mine - flight(p, v, t0 + taus - t_ref, self.step_dt), axis=1)
+                ball_gap = min(ball_gap, gap[live].min())
+            live = t0 + FOLLOW_TAUS < due
+            if live.any():
+                gap = np.linalg.norm(palm - flight(p, v, t0 + FOLLOW_TAUS - t_ref, self.step_dt), axis=1)
+                hand_gap = min(hand_gap, gap[live].min())
+        return ball_gap - 2 * BALL_RADIUS - CLEAR, hand_gap - HAND_CLEAR
 
     def thrown(self, side, ball, slot, release, t):
         lift = np.array([0.0, 0.0, SEAT])

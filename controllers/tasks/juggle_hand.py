@@ -361,18 +361,22 @@ class Hand:
         self.ctrl.plan(self.side, self.seg, self.t_split)
 
     def _enter_follow(self, t):
-        p, v, _ = self.release
         if self.ball is not None:
             self.ctrl.thrown(self.side, self.ball, self.program.slot(self.k), self.release, self.t_release)
-        # slowing faster than the ball, which falls at g; after a low pass, dropping away below it
-        pull = PASS_PULL if self.value == 1 else FOLLOW_PULL
-        vz = min(0.0, v[2] - pull * FOLLOW)
-        end = p + np.array([v[0], v[1], 0.5 * (v[2] + vz)]) * FOLLOW
-        self.seg = Quintic(self.t_release, self.t_release + FOLLOW, p, v, self.release[2], end,
-                           np.array([v[0], v[1], vz]), np.zeros(3))
+        self.seg = follow_path(self.t_release, self.release, self.value)
         self.t_end = self.t_release + FOLLOW
         self.ctrl.plan(self.side, self.seg, self.t_release)
         self.t_release = np.inf
+
+
+def follow_path(t_release, release, value):
+    """The palm's path in follow: on with the ball in x and y for FOLLOW, slowing in z faster than the ball,
+    which falls at g; after a low pass (value 1), dropping away below it."""
+    p, v, a = release
+    pull = PASS_PULL if value == 1 else FOLLOW_PULL
+    vz = min(0.0, v[2] - pull * FOLLOW)
+    end = p + np.array([v[0], v[1], 0.5 * (v[2] + vz)]) * FOLLOW
+    return Quintic(t_release, t_release + FOLLOW, p, v, a, end, np.array([v[0], v[1], vz]), np.zeros(3))
 
 
 def _scoop(dwell, v_catch, v_release):

@@ -42,7 +42,12 @@ LONG_DWELL = 1.3      # x the pattern's dwell: a longer hold rests the ball in b
 MEET_FULL = 0.16      # s: a meet at least this long matches the ball's velocity in full
 MEET_LONG = 0.3       # s: the longest meet; an empty hand with longer to wait waits at the catch point
 MIN_MEET = 0.02       # s: the shortest meet planned
-RELEASE_Z = (0.95, 1.45)   # m: the heights a release may move to (a 1.75 m juggler's, see Pattern.size)
+#: m: the heights a release may move to (a 1.75 m juggler's, see Pattern.size). A 5 thrown after a 3's catch
+#: rises 0.44 m from the bottom of the scoop at one steady push; capped at 1.35 (1.45 before), the hand pushes
+#: harder and lets go lower, clear of the balls crossing above, and 534, 453, 51414, 50505, 55550, 612
+#: and the 5-ball cascade keep every ball 40 s at all eight heights (1.33-1.37 do about as well, 1.30
+#: drops the 5-ball patterns). No named pattern releases that high.
+RELEASE_Z = (0.95, 1.35)
 LINE_UP = 0.05        # s before the catch the hand is under the ball's line, moving with it across
 VIA_ABOVE = 0.15      # m: a hand this far above the catch point of a pass gets under it first
 VIA_LEAD = 0.07       # s before the catch the hand is under the catch point

@@ -43,19 +43,24 @@ class TraceRecorder:
         self.machines = machines
         self.states = {m.name: np.empty(n, dtype=np.int32) for m in machines}
         self.count = 0
+        # views of MjData's arrays, made once (each `d.<field>` read builds a new numpy wrapper; MjData never
+        # reallocates), and each machine beside its column
+        self._force, self._xpos, self._xquat = data.actuator_force, data.xpos, data.xquat
+        self._sensors = data.sensordata if model.nsensordata else None
+        self._machine_columns = [(m, self.states[m.name]) for m in machines]
 
     def sample(self, signals):
-        i, d = self.count, self.data
-        mujoco.mj_getState(self.model, d, self.state[i], STATE)
-        self.act_force[i] = d.actuator_force
-        self.xpos[i] = d.xpos
-        self.xquat[i] = d.xquat
-        if self.sensordata is not None:
-            self.sensordata[i] = d.sensordata
+        i = self.count
+        mujoco.mj_getState(self.model, self.data, self.state[i], STATE)
+        self.act_force[i] = self._force
+        self.xpos[i] = self._xpos
+        self.xquat[i] = self._xquat
+        if self._sensors is not None:
+            self.sensordata[i] = self._sensors
         for name, value in signals().items():
             self.signals[name][i] = value
-        for m in self.machines:
-            self.states[m.name][i] = m.index
+        for m, column in self._machine_columns:
+            column[i] = m.index
         self.count += 1
 
     def arrays(self):

@@ -39,6 +39,7 @@ AVOID_SHIFTS = (2, -2, 3, -3)
 HAND_CLEAR = 0.09
 FOLLOW_TAUS = np.linspace(0.0, FOLLOW, 6)   # s into the follow where the palm's clearance is checked
 CATCH_OVER_TOP = 0.02  # m: how far over juggle_patterns.Z_CATCH_TOP an early ball may be met
+HOLD_FORCE = BALL_MASS * (np.zeros(3) - G)   # load_force of a hand holding still
 
 
 class JuggleController:
@@ -53,9 +54,10 @@ class JuggleController:
         self.signal_shapes = dict(self.signal_shapes, sig_ball_pos=(n_balls, 3), sig_ball_vel=(n_balls, 3),
                                   sig_holder=(n_balls,))
         self._resolve(model)
-        # planned joint targets per tick, both arms side by side (left 0:5, right 5:10)
-        self.q, self.qd, self.qdd = (np.zeros((RING, 10)) for _ in range(3))
-        self.cart_acc = np.zeros((RING, 2, 3))       # planned palm acceleration per tick
+        # planned joint targets per tick, both arms side by side (left 0:5, right 5:10), with the servo's
+        # damping terms of each (kv qd_d and kv dt qdd_d, formed once when planned, not every tick)
+        self.q, self.qdd, self.kv_qd, self.kvdt_qdd = (np.zeros((RING, 10)) for _ in range(4))
+        self.load_force = np.zeros((RING, 2, 3))     # m (a_d - g) of a held ball, per tick and hand
         self._jac = np.zeros((3, model.nv))
         self.filled = [-1, -1]
         self.hist = np.zeros((FIT_SAMPLES, n_balls, 3))
@@ -114,6 +116,7 @@ class JuggleController:
         self._target = np.zeros(len(self.arm_dof))    # the servo set points being built (10)
         self._damp = np.zeros(len(self.arm_dof))      # kv qd_d of the tick
         self._hand_cols = [slice(5 * h, 5 * h + 5) for h in (0, 1)]
+        self._jac_arm = [self._jac[:, sl] for sl in self.dof_slices]   # each arm's columns of the seat Jacobian
 
     # ------------------------------------------------------------------ the control tick
     def control(self, t):
@@ -146,12 +149,12 @@ class JuggleController:
         mujoco.mj_mulM(self.model, self.data, mq, self._qacc)
         mq += self._bias
         mq.take(self.arm_dof, out=target)
-        target += np.multiply(self.kv_dt, qdd, out=self._damp)
+        target += self.kvdt_qdd[i]
         for h in (0, 1):
             ball = self.hands[h].ball
             if ball is not None and self.rec.holder[ball] == h:
                 target[self._hand_cols[h]] += self._ball_load(h, i)
-        target += np.multiply(self.kv, self.qd[i], out=self._damp)
+        target += self.kv_qd[i]
         target *= self.inv_kp
         target += self.q[i]
         target -= self._act[self._act_span]
@@ -160,8 +163,7 @@ class JuggleController:
     def _ball_load(self, h, i):
         """Joint torques that carry a held ball's weight and inertia: J_seat^T m (a_d - g)."""
         mujoco.mj_jacSite(self.model, self.data, self._jac, None, self.seat[h])
-        force = BALL_MASS * (self.cart_acc[i, h] - G)
-        return force @ self._jac[:, self.dof_slices[h]]
+        return self.load_force[i, h] @ self._jac_arm[h]
 
     def _hold(self, k):
         """Past the end of a plan that ends at rest: hold its last target."""
@@ -169,9 +171,10 @@ class JuggleController:
             cols = slice(5 * h, 5 * h + 5)
             last = self.filled[h] % RING
             for j in range(self.filled[h] + 1, k + 1):
-                self.q[j % RING, cols] = self.q[last, cols]
-                self.qd[j % RING, cols] = self.qdd[j % RING, cols] = 0.0
-                self.cart_acc[j % RING, h] = 0.0
+                r = j % RING
+                self.q[r, cols] = self.q[last, cols]
+                self.qdd[r, cols] = self.kv_qd[r, cols] = self.kvdt_qdd[r, cols] = 0.0
+                self.load_force[r, h] = HOLD_FORCE
             self.filled[h] = max(self.filled[h], k)
 
     def plan(self, side, seg, t_from):
@@ -183,11 +186,13 @@ class JuggleController:
         q = ik.solve(self.geo, pts, side).reshape(3, len(ts), 5)
         idx = np.arange(k0, k1 + 1) % RING
         cols = slice(5 * side, 5 * side + 5)
+        qdd = (q[2] - 2 * q[1] + q[0]) / DERIV ** 2
         self.q[idx, cols] = q[1]
-        self.qd[idx, cols] = (q[2] - q[0]) / (2 * DERIV)
-        self.qdd[idx, cols] = (q[2] - 2 * q[1] + q[0]) / DERIV ** 2
+        self.qdd[idx, cols] = qdd
+        self.kv_qd[idx, cols] = self.kv[cols] * ((q[2] - q[0]) / (2 * DERIV))
+        self.kvdt_qdd[idx, cols] = self.kv_dt[cols] * qdd
         p = pts.reshape(3, len(ts), 3)
-        self.cart_acc[idx, side] = (p[2] - 2 * p[1] + p[0]) / DERIV ** 2
+        self.load_force[idx, side] = BALL_MASS * ((p[2] - 2 * p[1] + p[0]) / DERIV ** 2 - G)
         self.filled[side] = k1
 
     def fingers(self, side, angle, rate):

@@ -190,7 +190,7 @@ class Hand:
         if not force and old is not None:
             if t_from > old[0] - STOP_REPLAN:
                 return
-            if abs(t_c - old[0]) < REPLAN_TOL[0] and max(abs(a - b) for a, b in zip(point, old[1])) < REPLAN_TOL[1]:
+            if abs(t_c - old[0]) < REPLAN_TOL[0] and _near(point, old[1], REPLAN_TOL[1]):
                 return
         t_c = max(t_c, t_from + MIN_MEET)     # a ball (nearly) past its catch: no path of no length
         # a short meet matches only part of the fall: matching it all would throw the hand up first
@@ -405,3 +405,8 @@ def _lined_up(t0, t_c, p0, v0, a0, point, vel):
     across = Chain(Quintic(t0, t_line, p0, v0, np.array([a0[0], a0[1], 0.0]), lined, flat, np.zeros(3)),
                    Quintic(t_line, t_c, lined, flat, np.zeros(3), point, flat, np.zeros(3)))
     return Axes(across, whole)
+
+
+def _near(a, b, tol):
+    """Whether points a and b (3 floats each) are closer than tol in every coordinate."""
+    return abs(a[0] - b[0]) < tol and abs(a[1] - b[1]) < tol and abs(a[2] - b[2]) < tol

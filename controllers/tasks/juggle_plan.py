@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 G = np.array([0.0, 0.0, -9.81])
+GZ = float(G[2])      # the same, a plain float: the per-tick ballistics below run on floats, not numpy scalars
 
 
 class Quintic:
@@ -91,7 +92,7 @@ def flight_velocity(v, tau):
 
 def descent_time(z0, vz, z, dt):
     """Seconds until a ball at height z0 rising at vz comes down through z (None if it never gets there)."""
-    a, b, c = 0.5 * G[2], vz + 0.5 * G[2] * dt, z0 - z
+    a, b, c = 0.5 * GZ, vz + 0.5 * GZ * dt, z0 - z
     disc = b * b - 4 * a * c
     if disc < 0:
         return None
@@ -101,12 +102,12 @@ def descent_time(z0, vz, z, dt):
 
 def flight_point(p, v, tau, dt):
     """flight() for one time, on plain floats (a list)."""
-    drop = 0.5 * G[2] * (tau * tau + dt * tau)
+    drop = 0.5 * GZ * (tau * tau + dt * tau)
     return [p[0] + v[0] * tau, p[1] + v[1] * tau, p[2] + v[2] * tau + drop]
 
 
 def flight_speed(v, tau):
-    return [v[0], v[1], v[2] + G[2] * tau]
+    return [v[0], v[1], v[2] + GZ * tau]
 
 
 def throw_velocity(p0, p1, duration, dt):

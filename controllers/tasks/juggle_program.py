@@ -81,6 +81,9 @@ class Program:
 
     def slot(self, k):
         """Beat k, its time fixed when first asked for (at the beat of the pattern then in force)."""
+        known = self.slots.get(k)
+        if known is not None:
+            return known
         last = max(self.slots)
         while last < k:
             prev = self.slots[last]

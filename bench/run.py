@@ -26,10 +26,25 @@ def best_of(fn, repeat=3):
     return min(times)
 
 
+def interleaved(fns, repeat=5):
+    """The best time of each function over `repeat` rounds that run them in turn, so a change in the
+    shared machine's speed during the bench weighs on every side of a ratio alike. A function that
+    returns a number has timed itself (to leave its setup out)."""
+    best = [np.inf] * len(fns)
+    for _ in range(repeat):
+        for i, fn in enumerate(fns):
+            t0 = time.perf_counter()
+            own = fn()
+            best[i] = min(best[i], own if own is not None else time.perf_counter() - t0)
+    return best
+
+
 def task_ratio(task, seconds):
     """The controlled run against two raw `mj_step` loops on the same model and timestep.
 
-    - `ratio`: raw steps with zero control (the limp body; balls come to rest on the floor or in the hands);
+    - `ratio`: raw steps with zero control from the task's first state (the state the controlled run starts
+      from, not the model's default pose: the juggler's balls start in its hands, and there the contacts
+      make each step about twice as dear as with the balls parked in the air);
     - `ratio_same_motion`: raw steps replaying the controls the controller chose, so MuJoCo does the same
       work (the same contacts and solver iterations) and the difference is only what Python adds.
     """
@@ -41,18 +56,22 @@ def task_ratio(task, seconds):
     steps = int(round(seconds / raw_model.opt.timestep))
 
     def controlled():
-        sim.Runner(module.scenario(settings), 200.0).run()
+        scn = module.scenario(settings)   # built outside the clock: the model compile is not the controller's
+        t0 = time.perf_counter()
+        sim.Runner(scn, 200.0).run()
+        return time.perf_counter() - t0
 
     m = copy.deepcopy(raw_model)
+    start = module.scenario(settings).data
 
     def raw():
-        d = mujoco.MjData(m)
+        d = copy.deepcopy(start)
+        d.ctrl[:] = 0.0
         for _ in range(steps):
             mujoco.mj_step(m, d)
 
     replay = same_motion(module, settings)
-    build = best_of(lambda: module.scenario(settings))
-    t_ctrl, t_raw, t_same = best_of(controlled) - build, best_of(raw), best_of(replay)
+    t_ctrl, t_raw, t_same = interleaved([controlled, raw, replay])
     return {"task": task, "sim_seconds": seconds, "steps": steps, "raw_mj_step_s": t_raw,
             "raw_same_motion_s": t_same, "controlled_s": t_ctrl, "ratio": t_raw / t_ctrl,
             "ratio_same_motion": t_same / t_ctrl, "real_time_factor": seconds / t_ctrl,

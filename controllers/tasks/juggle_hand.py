@@ -177,6 +177,9 @@ class Hand:
         if slot.ball is not None and slot.catch_time is None:
             return     # held from an earlier beat: never the case after a throw
         self.ball = slot.ball
+        old = self.target
+        if not force and old is not None and t_from > old[0] - STOP_REPLAN:
+            return     # too near the catch to re-plan: no estimate needed
         est = self.ctrl.predict(self.ball, slot) if self.ball is not None else None
         if est is None:
             pat = prog.patterns[prog.current]
@@ -186,12 +189,8 @@ class Hand:
         else:
             t_c, point, vel = est
             point = [point[0], point[1], point[2] - SEAT]
-        old = self.target
-        if not force and old is not None:
-            if t_from > old[0] - STOP_REPLAN:
-                return
-            if abs(t_c - old[0]) < REPLAN_TOL[0] and _near(point, old[1], REPLAN_TOL[1]):
-                return
+        if not force and old is not None and abs(t_c - old[0]) < REPLAN_TOL[0] and _near(point, old[1], REPLAN_TOL[1]):
+            return
         t_c = max(t_c, t_from + MIN_MEET)     # a ball (nearly) past its catch: no path of no length
         # a short meet matches only part of the fall: matching it all would throw the hand up first
         share = jp.match(prog.patterns[slot.pattern], slot.arrives) * min(1.0, (t_c - t_from) / MEET_FULL)

@@ -39,7 +39,12 @@ def interleaved(fns, repeat=5):
     return best
 
 
-def task_ratio(task, seconds):
+#: the runs timed: each task at its defaults, and the juggler's three named patterns (the cascade is its default)
+RUNS = [("swing", {}), ("seesaw", {}), ("juggle", {"pattern": "cascade"}), ("juggle", {"pattern": "shower"}),
+        ("juggle", {"pattern": "fountain"}), ("unicycle", {})]
+
+
+def task_ratio(task, seconds, **options):
     """The controlled run against two raw `mj_step` loops on the same model and timestep.
 
     - `ratio`: raw steps with zero control from the task's first state (the state the controlled run starts
@@ -51,7 +56,7 @@ def task_ratio(task, seconds):
     from active_motion.controllers import sim, tasks
 
     module = tasks.load(task)
-    settings = module.Settings(seconds=seconds)
+    settings = module.Settings(seconds=seconds, **options)
     raw_model = module.scenario(settings).model
     steps = int(round(seconds / raw_model.opt.timestep))
 
@@ -72,7 +77,7 @@ def task_ratio(task, seconds):
 
     replay = same_motion(module, settings)
     t_ctrl, t_raw, t_same = interleaved([controlled, raw, replay])
-    return {"task": task, "sim_seconds": seconds, "steps": steps, "raw_mj_step_s": t_raw,
+    return {"task": task, **options, "sim_seconds": seconds, "steps": steps, "raw_mj_step_s": t_raw,
             "raw_same_motion_s": t_same, "controlled_s": t_ctrl, "ratio": t_raw / t_ctrl,
             "ratio_same_motion": t_same / t_ctrl, "real_time_factor": seconds / t_ctrl,
             "steps_per_s": steps / t_ctrl}
@@ -180,10 +185,12 @@ def main():
 
     out = {"machine": platform.platform(), "python": sys.version.split()[0], "mujoco": mujoco.__version__,
            "when": time.strftime("%Y-%m-%d %H:%M:%S"), "tasks": []}
-    for task in tasks.available():
-        r = task_ratio(task, 20.0)
+    assert sorted({task for task, _ in RUNS}) == sorted(tasks.available()), "a task is missing from RUNS"
+    for task, options in RUNS:
+        r = task_ratio(task, 20.0, **options)
         out["tasks"].append(r)
-        print(f"{task}: ratio {r['ratio']:.2f} to raw mj_step with zero control, {r['ratio_same_motion']:.2f} to raw "
+        name = " ".join([task, *options.values()])
+        print(f"{name}: ratio {r['ratio']:.2f} to raw mj_step with zero control, {r['ratio_same_motion']:.2f} to raw "
               f"mj_step replaying the same controls; {r['real_time_factor']:.0f}x real time", flush=True)
     b = bake_rates()
     out["bake"] = b

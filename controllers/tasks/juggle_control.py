@@ -114,7 +114,6 @@ class JuggleController:
         self._ctrl = d.ctrl
         self._qacc_arm = [self._qacc[sl] for sl in self.dof_slices]
         self._target = np.zeros(len(self.arm_dof))    # the servo set points being built (10)
-        self._damp = np.zeros(len(self.arm_dof))      # kv qd_d of the tick
         self._hand_cols = [slice(5 * h, 5 * h + 5) for h in (0, 1)]
         self._jac_arm = [self._jac[:, sl] for sl in self.dof_slices]   # each arm's columns of the seat Jacobian
 

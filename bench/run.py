@@ -1,6 +1,7 @@
 """`make bench`: speed measured side by side in one run, results written to bench/results.json.
 
-- each task's controller + recording against raw `mj_step` on the same model and timestep (zero control);
+- each task's controller + recording (the juggler's cascade, shower and fountain each) against raw `mj_step` on
+  the same model and timestep, with zero control from the task's first state and replaying the controls it chose;
 - the bake's keyframe writing against per-key `keyframe_insert`, Blender's `nla.bake` and raw `foreach_set`;
 - "Simulate Swing", operator call to keyed action, for a 40 s clip at 24 fps.
 """

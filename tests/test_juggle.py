@@ -105,7 +105,8 @@ def test_a_shower_keeps_going_one_hand_high_every_throw_crossing():
     assert high >= 2 * low and low > 0.0      # 5s high from one hand, 1s that hop from the other
 
 
-@pytest.mark.parametrize("pattern, balls", [("423", 3), ("4", 4), ("552", 4), ("5", 5), ("53", 4), ("35", 4), ("5241", 3), ("534", 4), ("453", 4)])
+@pytest.mark.parametrize("pattern, balls", [("423", 3), ("4", 4), ("552", 4), ("5", 5), ("53", 4), ("35", 4),
+                                             ("5241", 3), ("534", 4), ("453", 4)])
 def test_siteswaps_with_holds_fast_fives_and_four_or_five_balls_keep_going(pattern, balls):
     """552's and the 5-ball cascade's 5s fall faster than the hand matches (juggle_patterns.MATCH_TOP); in 53
     and 5241 the hand that throws a 5 is high above the next, slower ball it catches (juggle_hand._from_above);

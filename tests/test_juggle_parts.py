@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from active_motion.controllers import bodies
-from active_motion.controllers.tasks import juggle_ik as ik, juggle_model
+from active_motion.controllers.tasks import juggle_hand, juggle_ik as ik, juggle_model
 from active_motion.controllers.tasks.juggle_model import ARM_JOINTS, SIDES
 from active_motion.controllers.tasks.juggle_plan import G, Axes, Chain, Quintic
 
@@ -63,3 +63,14 @@ def test_axes_take_across_from_one_path_and_height_from_the_other():
         for order, (x, y) in enumerate(zip(both.state(t), zip(a.state(t), b.state(t)))):
             assert np.array_equal(x[:2], y[0][:2]) and x[2] == y[1][2]
             assert np.array_equal(both.at(t, order), x)
+
+
+def test_a_capped_release_is_pushed_harder_from_the_bottom_both_phases_reach():
+    dwell, down, up = 0.26, 3.8, 7.6          # a 4 caught, a 7 thrown (744)
+    t_dec, z, push = juggle_hand._capped_scoop(dwell, 1.17, 1.35, down, up)
+    assert z == pytest.approx(1.17 - 0.5 * down * t_dec)             # the fall, stopped steadily
+    assert z + 0.5 * up * (dwell - t_dec) == pytest.approx(1.35)     # the push, steady up to the release
+    assert push == pytest.approx(up / (dwell - t_dec)) and push > (down + up) / dwell
+    # a release where one steady push ends: the steady push's own split
+    t_steady, fall, rise = juggle_hand._scoop(dwell, np.array([0.0, 0.0, -down]), np.array([0.0, 0.0, up]))
+    assert juggle_hand._capped_scoop(dwell, 1.17, 1.17 - fall + rise, down, up)[0] == pytest.approx(t_steady)

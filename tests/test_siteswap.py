@@ -33,6 +33,14 @@ def test_other_bad_siteswaps_say_why(text, why):
     assert why in e.value.allowed
 
 
+def test_a_pattern_starts_on_throws_it_can_make_from_rest():
+    assert siteswap.start_phase([6, 3, 3]) == 0                 # any real throw will do
+    assert siteswap.start_phase([6, 3, 3], highest=5) == 1      # 633 starts as 336: its 3s from rest
+    assert siteswap.start_phase([6, 4, 5], highest=5) == 1      # as 456
+    assert siteswap.start_phase([7, 1], highest=5) == 0         # no start without the 7: the 7 it is
+    assert siteswap.start_phase([5, 3, 1], highest=5) == 0      # a start that was low already stays
+
+
 def test_landing_states():
     assert siteswap.state([3], 0) == 0b111
     assert siteswap.state([5, 1], 0) == 0b1011     # before the 5: balls land now, next beat and in 3

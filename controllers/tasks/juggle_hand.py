@@ -48,6 +48,12 @@ MIN_MEET = 0.02       # s: the shortest meet planned
 #: and the 5-ball cascade keep every ball 40 s at all eight heights (1.33-1.37 do about as well, 1.30
 #: drops the 5-ball patterns). No named pattern releases that high.
 RELEASE_Z = (0.95, 1.35)
+#: m: how far below where one steady push would end a capped release must be for the carry to push harder
+#: (_capped_scoop): a 6's or a 7's is 0.3-0.4 m below, a 5's at most 0.12 (53), and those keep the steady push.
+#: Measured, 40 s at eight juggler heights (1.65-1.85 m): 633 kept every ball at 6 (none before), 5-ball
+#: patterns did no better pushing harder (51414 and 55550 at 6 instead of 8 with a 1 cm threshold)
+CAPPED_RISE = 0.15
+MIN_PUSH = 0.06       # s: the shortest push up to a capped release
 LINE_UP = 0.05        # s before the catch the hand is under the ball's line, moving with it across
 VIA_ABOVE = 0.15      # m: a hand this far above the catch point of a pass gets under it first
 VIA_LEAD = 0.07       # s before the catch the hand is under the catch point
@@ -311,12 +317,15 @@ class Hand:
         """(time, state) where the carry turns up. Across (x, y) the hand follows one quintic from catch
         to release, so the ball is not shaken sideways; in z the fall and the throw each get a share of
         the dwell in proportion to their speed, at one steady upward push, the shallowest scoop the dwell
-        allows."""
+        allows. A release capped far below where that push would end (_capped_scoop) pushes harder."""
         pr, vr, ar = self.release
         dwell = t1 - t0
         t_dec, fall, rise = _scoop(dwell, v0, vr)
-        push = (max(-v0[2], MIN_SPEED) + max(vr[2], MIN_SPEED)) / dwell
+        down, up = max(-v0[2], MIN_SPEED), max(vr[2], MIN_SPEED)
+        push = (down + up) / dwell
         z = 0.5 * (p0[2] - fall + pr[2] - rise)
+        if p0[2] - fall - (pr[2] - rise) > CAPPED_RISE:
+            t_dec, z, push = _capped_scoop(dwell, p0[2], pr[2], down, up)
         across = Quintic(t0, t1, p0, v0, np.array([0.0, 0.0, a0[2]]), pr, vr, ar)
         p, v, a = across.state(t0 + t_dec)
         p[2], v[2], a[2] = z, 0.0, push
@@ -389,6 +398,17 @@ def _scoop(dwell, v_catch, v_release):
     down, up = max(-v_catch[2], MIN_SPEED), max(v_release[2], MIN_SPEED)
     t_dec = dwell * down / (down + up)
     return t_dec, 0.5 * down * t_dec, 0.5 * up * (dwell - t_dec)
+
+
+def _capped_scoop(dwell, z_catch, z_release, down, up):
+    """(time to the bottom, its height, the push up) of a carry whose release is capped (RELEASE_Z) below
+    where one steady push would end, as a 6's or a 7's is: the fall stops steadily and the throw pushes
+    harder over the shorter rise, both reaching the same bottom. Shared at one push, the two phases
+    wanted bottoms 34-40 cm apart; the carry went to the height midway, and its split left the rise too
+    little time: the palm sank to the end of its reach and waited there while a 7 rolled out of the cup
+    (744). The push up takes at least MIN_PUSH."""
+    t_dec = min((z_catch - z_release + 0.5 * up * dwell) / (0.5 * (down + up)), dwell - MIN_PUSH)
+    return t_dec, z_catch - 0.5 * down * t_dec, up / (dwell - t_dec)
 
 
 def _lined_up(t0, t_c, p0, v0, a0, point, vel):

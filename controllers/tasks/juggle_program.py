@@ -15,6 +15,10 @@ from . import siteswap
 
 
 AIR_START = 0.1       # s: balls in the air at the start left their hand at least this long before it
+#: the highest throw a pattern starts on, where it can: both first throws are from rest, and a 6 or a 7 from
+#: rest left 30 cm off its catch (the shoulder at its strength). 633 starts as 336 and 645 as 456: 40 s at
+#: eight juggler heights (1.65-1.85 m), 633 kept every ball at 8 (6 started on its 6) and 645 at 4 (3)
+REST_HIGHEST = 5
 
 
 def hand_of(k):
@@ -58,7 +62,7 @@ class Program:
         the throw that brings it, thrown on a beat before 0. Returns ({beat: ball} held,
         [(ball, throw slot, landing slot)] in the air)."""
         p = self.patterns[self.current]
-        self.phase = siteswap.start_phase(list(p.values))
+        self.phase = siteswap.start_phase(list(p.values), REST_HIGHEST)
         self.slots[0] = Slot(0, t0, self.current)
         held, air, ball = {}, [], 0
         n = len(p.values)

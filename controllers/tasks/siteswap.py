@@ -143,14 +143,16 @@ def _keeps_timing(promised, value):
     return value in (1, 2) if promised == 1 else value != 1
 
 
-def start_phase(values):
+def start_phase(values, highest=MAX_THROW):
     """Where to start a pattern from rest with one ball in each hand: the first two throws are real throws
-    (not 0 or 1), so the balls for beats 0 and 1 are already caught and the rest are in the air."""
+    (not 0 or 1), so the balls for beats 0 and 1 are already caught and the rest are in the air; of those
+    starts, the first whose two throws (both from rest) are no higher than `highest`, if there is one."""
     n = len(values)
-    for phase in range(n):
-        a, b = values[phase], values[(phase + 1) % n]
-        if a not in (0, 1) and b != 0 and state(values, phase) & 3 == 3:
-            return phase
+    starts = [phase for phase in range(n) if values[phase] not in (0, 1) and values[(phase + 1) % n] != 0
+              and state(values, phase) & 3 == 3]
+    if starts:
+        low = [phase for phase in starts if max(values[phase], values[(phase + 1) % n]) <= highest]
+        return (low or starts)[0]
     for phase in range(n):
         if values[phase] not in (0, 1):
             return phase

@@ -6,6 +6,7 @@ import pytest
 from active_motion.controllers.errors import InputError
 from active_motion.controllers.sim import simulate
 from active_motion.controllers.tasks import juggle, juggle_patterns as jp
+from active_motion.controllers.tasks.juggle_model import SEAT
 
 from conftest import run_cli
 
@@ -256,3 +257,18 @@ def test_a_hand_that_catches_nothing_waits_instead_of_searching_forever():
     assert [e for e in kinds(result, "throw") if e["hand"] == 0] == []
     assert [e for e in kinds(result, "catch") if e["hand"] == 0] == []
     assert kinds(result, "throw")
+
+
+def test_an_empty_hand_has_no_throw_to_clear():
+    """A hand whose ball dropped on its way still comes to its throw (672 did, 24 s in): collision avoidance
+    has nothing to move then, where it used to fail on the missing ball."""
+    ctrl = juggle.scenario(juggle.Settings(seconds=1.0)).controller
+    hand = ctrl.hands[1]                  # the right hand holds beat 0's ball at the start
+    slot = ctrl.program.slot(hand.k)
+    release = ctrl.release_state(1, slot)
+    free = next(b for b in range(ctrl.nb) if ctrl.rec.holder[b] < 0)
+    # a ball planned right along the new throw's flight
+    ctrl.planned[free] = (hand.t_release, release[0] + np.array([0.0, 0.0, SEAT]), release[1])
+    assert ctrl.avoid(1, slot, release) != 0.0
+    hand.ball = None
+    assert ctrl.avoid(1, slot, release) == 0.0

@@ -262,6 +262,8 @@ class JuggleController:
         they pass closer than two radii, the release moves by twice the ball radius in x (the paper's
         law), forward or back, whichever clears, else whichever clears more. The palm's follow must clear
         them too (HAND_CLEAR): after a fast throw it rises through where a crossing ball tops out."""
+        if self.hands[side].ball is None:
+            return 0.0     # an empty hand (its ball dropped on the way, 672 at 24 s) throws nothing to clear
         t0 = self.hands[side].t_release
         taus = np.linspace(0.0, self.program.slot(slot.k + slot.value).catch_time - t0, 30)
         others = [(self.planned[b], self.rec.catch_due.get(b, np.inf)) for b in range(self.nb)

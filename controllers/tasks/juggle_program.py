@@ -16,8 +16,9 @@ from . import siteswap
 
 AIR_START = 0.1       # s: balls in the air at the start left their hand at least this long before it
 #: the highest throw a pattern starts on, where it can: both first throws are from rest, and a 6 or a 7 from
-#: rest left 30 cm off its catch (the shoulder at its strength). 633 starts as 336 and 645 as 456: 40 s at
-#: eight juggler heights (1.65-1.85 m), 633 kept every ball at 8 (6 started on its 6) and 645 at 4 (3)
+#: rest left 30 cm off its catch (the shoulder at its strength). 633 starts as 336 and 645 as 456; over 40 s
+#: at eight juggler heights (1.65-1.85 m) 633 then kept every ball at all eight (at six started on its 6),
+#: and 645 at four (three)
 REST_HIGHEST = 5
 
 

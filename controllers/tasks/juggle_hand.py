@@ -83,6 +83,12 @@ class Grip:
 #:   wide open, and open 30 ms before the release (the notes: +-30 ms).
 GRIPS = {"gentle": Grip(70.0, 118.0, 350.0, 0.06), "quick": Grip(45.0, 125.0, 1e4, 0.03)}
 GRAB_RATE = 1e4       # deg/s: a grab (Hand._rest) closes at once, as fast as the servo swings the finger
+#: s before the release a gentle grip starts to open for a throw of HIGH_THROW or more (Hand._open_lead): its
+#: fingers take ~0.14 s to open at 350 deg/s. Measured, 40 s at eight juggler heights (1.65-1.85 m), every
+#: ball kept at: 645 8 (4 at the grip's 0.06 s lead), 264 8 (5), 4633 6 (4), 7333 8 (7); at 0.08-0.10 s,
+#: 7333 did worse (4-6), and for the quick grip, whose fingers snap open, a longer lead dropped 612 and 6312
+HIGH_LEAD = 0.12
+HIGH_THROW = 6
 
 
 class Hand:
@@ -143,7 +149,7 @@ class Hand:
             self._confirm(t)
             if not self.throwing and t_next >= self.t_decide:
                 self._decide(t)
-        elif cur == "accelerate" and t_next + self.grip().lead >= self.t_release:
+        elif cur == "accelerate" and t_next + self._open_lead() >= self.t_release:
             self.fingers(False)
 
     def grip(self):
@@ -154,6 +160,14 @@ class Hand:
         slot = self.program.slot(self.k)
         full = jp.match(self.program.patterns[slot.pattern], slot.arrives) >= 1.0
         return GRIPS["gentle" if full else "quick"]
+
+    def _open_lead(self):
+        """How long before the release finger and thumb start to open: the grip's lead, or HIGH_LEAD for a
+        high throw from a gentle grip (the ball is pressed into the cup by the push meanwhile)."""
+        grip = self.grip()
+        if grip.rate < GRAB_RATE and self.value >= HIGH_THROW:
+            return max(grip.lead, HIGH_LEAD)
+        return grip.lead
 
     def fingers(self, closed, grab=False):
         grip = self.grip()

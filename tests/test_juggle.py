@@ -5,7 +5,7 @@ import pytest
 
 from active_motion.controllers.errors import InputError
 from active_motion.controllers.sim import simulate
-from active_motion.controllers.tasks import juggle, juggle_patterns as jp
+from active_motion.controllers.tasks import juggle, juggle_hand as jh, juggle_patterns as jp
 from active_motion.controllers.tasks.juggle_model import SEAT
 
 from conftest import run_cli
@@ -279,8 +279,6 @@ def test_an_empty_hand_has_no_throw_to_clear():
 def test_a_gentle_grip_opens_early_for_a_high_throw():
     """The gentle grip's fingers open slowly (350 deg/s): for a 6 or 7 they start HIGH_LEAD before the release;
     the quick grip's snap open, and keep their own lead."""
-    from active_motion.controllers.tasks import juggle_hand as jh
-
     gentle = juggle.scenario(juggle.Settings(seconds=1.0, pattern="645")).controller.hands[1]
     quick = juggle.scenario(juggle.Settings(seconds=1.0, pattern="612")).controller.hands[1]
     for hand, grip in ((gentle, jh.GRIPS["gentle"]), (quick, jh.GRIPS["quick"])):

@@ -48,6 +48,20 @@ def test_out_of_reach_the_joint_path_bends_smoothly(arm, monkeypatch):
     assert np.linalg.norm(last - path[-1]) > 0.01
 
 
+@pytest.mark.parametrize("side", [0, 1])
+def test_the_lowest_bent_reach_is_where_the_palm_starts_to_fall_short(arm, side):
+    """At ik.lowest the palm is still put on its target, the elbow bent; a little lower it falls short."""
+    model, data, geo = arm
+    sign = 1.0 if side == 0 else -1.0
+    for x, y in ((0.34, 0.08), (0.3, 0.2), (0.38, 0.3)):
+        z = ik.lowest(geo, x, sign * y, side)
+        assert 0.8 < z < 1.1
+        at, below = ik.solve(geo, [[x, sign * y, z], [x, sign * y, z - 0.02]], side)
+        assert np.abs(_palm(model, data, side, at) - [x, sign * y, z]).max() < 1e-6
+        assert at[3] > ik.MIN_BEND + 0.1
+        assert np.linalg.norm(_palm(model, data, side, below) - [x, sign * y, z - 0.02]) > 1e-3
+
+
 def test_axes_take_across_from_one_path_and_height_from_the_other():
     a = Quintic(0.0, 0.2, np.zeros(3), np.zeros(3), np.zeros(3), np.array([0.1, 0.2, 0.3]), np.ones(3), np.zeros(3))
     b = Chain(Quintic(0.0, 0.1, np.zeros(3), np.zeros(3), np.zeros(3), np.array([1.0, 1.0, 1.0]), np.zeros(3),

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..fsm import Machine, State, Transition
+from . import juggle_ik as ik
 from . import juggle_patterns as jp
 from . import siteswap
 from .juggle_model import SEAT, SIDES
@@ -331,17 +332,23 @@ class Hand:
         """(time, state) where the carry turns up. Across (x, y) the hand follows one quintic from catch
         to release, so the ball is not shaken sideways; in z the fall and the throw each get a share of
         the dwell in proportion to their speed, at one steady upward push, the shallowest scoop the dwell
-        allows. A release capped far below where that push would end (_capped_scoop) pushes harder."""
+        allows. A release capped far below where that push would end (_capped_scoop) pushes harder, from
+        no lower than the bent arm reaches: 744's bottom was 4 cm under it, the arm hung straight, and the
+        push up from there swung the palm 0.3-0.5 m/s forward and back. Kept above it, 40 s at eight juggler
+        heights (1.65-1.85 m): 4633 keeps every ball at 8 (6 before), 5623 at 7 (4), 73 at 5 (3), 753 at 3 (1)."""
         pr, vr, ar = self.release
         dwell = t1 - t0
         t_dec, fall, rise = _scoop(dwell, v0, vr)
         down, up = max(-v0[2], MIN_SPEED), max(vr[2], MIN_SPEED)
         push = (down + up) / dwell
         z = 0.5 * (p0[2] - fall + pr[2] - rise)
-        if p0[2] - fall - (pr[2] - rise) > CAPPED_RISE:
+        capped = p0[2] - fall - (pr[2] - rise) > CAPPED_RISE
+        if capped:
             t_dec, z, push = _capped_scoop(dwell, p0[2], pr[2], down, up)
         across = Quintic(t0, t1, p0, v0, np.array([0.0, 0.0, a0[2]]), pr, vr, ar)
         p, v, a = across.state(t0 + t_dec)
+        if capped:   # no lower than the bent arm reaches (juggle_ik.lowest), where the hard push starts well
+            z = max(z, ik.lowest(self.ctrl.geo, p[0], p[1], self.side))
         p[2], v[2], a[2] = z, 0.0, push
         return t0 + t_dec, (p, v, a)
 

@@ -15,6 +15,17 @@ REACH_SOFT = 0.03     # m below full reach where the wrist starts to fall short 
 Z = np.array([0.0, 0.0, 1.0])
 
 
+def lowest(geo, x, y, side):
+    """The lowest palm centre height at (x, y) with the arm still bent: the wrist at the distance from the
+    shoulder where `solve` starts to fall short (the soft reach). Lower down the arm is nearly straight, and
+    pushing up from there the elbow swings the palm forward or back before it rises."""
+    sx, sy, sz = geo.shoulder
+    rx, ry = x - sx, (-y if side == 0 else y) - sy
+    flat = np.hypot(rx, ry) - geo.palm_reach
+    knee = (geo.upper + geo.fore) * np.cos(0.5 * MIN_BEND) - REACH_SOFT
+    return sz + geo.palm_lift - np.sqrt(max(knee * knee - flat * flat, 0.0))
+
+
 def solve(geo, palm, side):
     """Joint angles (N, 5): shoulder flex, abduction, rotation, elbow, wrist, for palm centres (N, 3).
 

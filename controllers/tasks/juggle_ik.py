@@ -22,8 +22,13 @@ def lowest(geo, x, y, side):
     sx, sy, sz = geo.shoulder
     rx, ry = x - sx, (-y if side == 0 else y) - sy
     flat = np.hypot(rx, ry) - geo.palm_reach
-    knee = (geo.upper + geo.fore) * np.cos(0.5 * MIN_BEND) - REACH_SOFT
+    knee = _knee(geo)
     return sz + geo.palm_lift - np.sqrt(max(knee * knee - flat * flat, 0.0))
+
+
+def _knee(geo):
+    """The shoulder-to-wrist distance where the wrist starts to fall short of its target (REACH_SOFT)."""
+    return (geo.upper + geo.fore) * np.cos(0.5 * MIN_BEND) - REACH_SOFT
 
 
 def solve(geo, palm, side):
@@ -42,8 +47,7 @@ def solve(geo, palm, side):
     d = np.maximum(d, abs(geo.upper - geo.fore) + 1e-3)
     # out of reach the wrist stops short, but smoothly: a hard stop puts a kink in the joint path, whose
     # planned acceleration then saturates the shoulder (a hand that drops low after a pass)
-    top = (geo.upper + geo.fore) * np.cos(0.5 * MIN_BEND)
-    knee = top - REACH_SOFT
+    knee = _knee(geo)
     d = np.where(d > knee, knee + REACH_SOFT * np.tanh((d - knee) / REACH_SOFT), d)
     a = (d * d + geo.upper ** 2 - geo.fore ** 2) / (2 * d)
     rho = np.sqrt(np.maximum(geo.upper ** 2 - a * a, 0.0))

@@ -3,6 +3,7 @@ import pytest
 
 from active_motion.controllers.errors import InputError
 from active_motion.controllers.tasks import juggle_patterns as jp
+from active_motion.controllers.tasks import juggle_program as jpg
 from active_motion.controllers.tasks import siteswap
 
 
@@ -139,3 +140,21 @@ def test_a_timing_nobody_asked_for_is_refused_naming_the_pattern_not_a_flight():
     with pytest.raises(InputError) as e:
         jp._check_timing(jp.Pattern("771", (7, 7, 1), 0.3, 0.1), "--pattern")
     assert e.value.option == "--pattern" and e.value.value == "771" and "7s fly" in e.value.allowed
+
+
+def test_a_first_six_with_no_lower_start_is_thrown_from_a_catch():
+    """036 has no start whose two first throws are 5 or lower: the 6's ball starts in the air, its hand
+    empty, and beat 0 waits until the hand has had time to meet it (juggle_program.AIR_HIGHEST)."""
+    six = jp.resolve("036")
+    program = jpg.Program([six])
+    held, air = program.start(0.3)
+    first = [six.values[(program.phase + b) % 3] for b in (0, 1)]
+    high = first.index(6)
+    assert sorted(first) == [3, 6] and high not in held and 1 - high in held
+    caught = next(target for _, _, target in air if target.k == high)
+    assert caught.catch_time == pytest.approx(program.throw_time(high) - six.dwell)
+    assert caught.catch_time >= jpg.AIR_MEET - 1e-9 and program.slot(0).t > 0.3
+    # a pattern with a start low enough keeps both first balls in hand, and beat 0 where it was asked for
+    program = jpg.Program([jp.resolve("633")])
+    held, _ = program.start(0.3)
+    assert sorted(held) == [0, 1] and program.slot(0).t == 0.3

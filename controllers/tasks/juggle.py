@@ -125,7 +125,8 @@ def _switch_times(plan, index):
 
 
 def start(model, data, ctrl, geo):
-    """Beat 0 at FIRST_THROW: one ball resting in each hand, the others in the air on their way."""
+    """Beat 0 at FIRST_THROW (or later, juggle_program.AIR_MEET): one ball resting in each hand, the others in
+    the air on their way (a first 6 too, juggle_program.AIR_HIGHEST)."""
     held, air = ctrl.program.start(FIRST_THROW)
     mujoco.mj_resetData(model, data)
     dt = model.opt.timestep

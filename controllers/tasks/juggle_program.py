@@ -20,6 +20,15 @@ AIR_START = 0.1       # s: balls in the air at the start left their hand at leas
 #: at eight juggler heights (1.65-1.85 m) 633 then kept every ball at all eight (at six started on its 6),
 #: and 645 at four (three)
 REST_HIGHEST = 5
+#: the highest first throw made from a catch where no start has it low enough from rest: its ball starts in the
+#: air and the hand, empty, meets it first. Of every siteswap up to four throws, 30 s at 1.75 m, 8 more keep every
+#: ball and none fewer (7 more at 1.65 m); over 40 s at eight juggler heights 036 keeps every ball at 8 (2 from
+#: rest), 636 at 8 (0), 063 at 7 (2), 267 at 4 (2), and 612 still at 8. A 7 stays from rest: 73 kept its balls
+#: at 1.75 m only from rest, 37 only from the air
+AIR_HIGHEST = 6
+#: s from the start to that first catch, at least (beat 0 comes later if need be), about the longest meet
+#: (juggle_hand.MEET_LONG): at 0.2 s 1627 and 6271 lost their balls, at 0.3 s fewer patterns kept theirs
+AIR_MEET = 0.25
 
 
 def hand_of(k):
@@ -57,16 +66,21 @@ class Program:
     transitions: list = field(default_factory=list)   # (t, from, to) as they happen
 
     def start(self, t0):
-        """Beat 0 at t0, the pattern in steady state before it: (balls in hands, balls in the air).
+        """Beat 0 at t0 (or AIR_MEET past the dwell), the pattern in steady state before it: (balls in hands,
+        balls in the air).
 
-        Balls landing on beats 0 and 1 start in the right and left hands; each other ball is in the air on
-        the throw that brings it, thrown on a beat before 0. Returns ({beat: ball} held,
-        [(ball, throw slot, landing slot)] in the air)."""
+        Balls landing on beats 0 and 1 start in the right and left hands, unless that beat's throw is a 6 with
+        no lower start (AIR_HIGHEST); each other ball is in the air on the throw that brings it, thrown on a
+        beat before 0. Returns ({beat: ball} held, [(ball, throw slot, landing slot)] in the air)."""
         p = self.patterns[self.current]
         self.phase = siteswap.start_phase(list(p.values), REST_HIGHEST)
+        n = len(p.values)
+        # a first throw past REST_HIGHEST, up to AIR_HIGHEST, is made from a catch: its ball is in the air
+        caught = {b for b in (0, 1) if REST_HIGHEST < p.values[(self.phase + b) % n] <= AIR_HIGHEST}
+        if caught:
+            t0 = max(t0, p.dwell + AIR_MEET)
         self.slots[0] = Slot(0, t0, self.current)
         held, air, ball = {}, [], 0
-        n = len(p.values)
         for back in range(1, siteswap.MAX_THROW * n + 1):
             value = p.values[(self.phase - back) % n]
             land = value - back
@@ -76,7 +90,7 @@ class Program:
             thrown = Slot(-back, min(t0 - back * p.beat - jp.shift(p, value), -AIR_START), self.current, value)
             target = self.slot(land)
             target.ball, target.arrives = ball, value
-            if land in (0, 1):
+            if land in (0, 1) and land not in caught:
                 held[land] = ball
             else:
                 self._promise(thrown, target, thrown.t)

@@ -88,3 +88,23 @@ def test_a_capped_release_is_pushed_harder_from_the_bottom_both_phases_reach():
     # a release where one steady push ends: the steady push's own split
     t_steady, fall, rise = juggle_hand._scoop(dwell, np.array([0.0, 0.0, -down]), np.array([0.0, 0.0, up]))
     assert juggle_hand._capped_scoop(dwell, 1.17, 1.17 - fall + rise, down, up)[0] == pytest.approx(t_steady)
+
+
+def test_a_long_wait_for_a_fast_ball_waits_at_the_catch_point_then_meets_it():
+    """450's right hand, rising from its 4 with a beat to wait, meets the next 4 (falling faster than the
+    hand matches, so not in full): at the catch point first, at rest, then the meet of MEET_LONG, instead
+    of one quintic that climbs far above the catch to come down at the ball's speed."""
+    t0, t_c = 0.35, 1.08
+    p0, v0, a0 = np.array([0.34, -0.16, 1.30]), np.array([0.0, -0.2, 3.0]), np.array([0.0, 0.0, -15.0])
+    point, vel = np.array([0.30, -0.32, 1.23]), np.array([0.0, 0.0, -3.7])
+    path = juggle_hand.Hand._meet_path(None, t0, t_c, p0, v0, a0, point, vel, pass_=False, full=False)
+    start = t_c - juggle_hand.MEET_LONG
+    p, v, _ = path.state(start)
+    assert p == pytest.approx(point) and v == pytest.approx(np.zeros(3), abs=1e-9)
+    p, v, a = path.state(t_c - 1e-9)
+    assert p == pytest.approx(point, abs=1e-6) and v == pytest.approx(vel, abs=1e-5)
+    assert a == pytest.approx(G, abs=1e-3)
+    ts = np.linspace(t0, t_c, 200)
+    one = Quintic(t0, t_c, p0, v0, a0, point, vel, G)
+    assert one.at(ts)[:, 2].max() > point[2] + 0.4            # the one quintic climbs into the ball's path
+    assert path.at(ts)[:, 2].max() < one.at(ts)[:, 2].max() - 0.2

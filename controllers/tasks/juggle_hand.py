@@ -242,16 +242,24 @@ class Hand:
         the ball first (_lined_up); one for a pass (a 1) seen from high above is two quintics: first down
         under the catch point, then up to it, so the hand does not come down on the low ball on its way
         across. So is one that would come down on the ball (`above`, _from_above), its first quintic going
-        only VIA_ACROSS of the way across, so the hand drops clear of the ball beside it."""
-        if full and not pass_ and not above:
-            start = t_c - MEET_LONG
-            if start - t0 < MEET_FULL:
-                return _lined_up(t0, t_c, p0, v0, a0, point, vel)
-            # a long wait: to the catch point first, at rest, and from there the meet of MEET_LONG (one quintic
-            # over the whole wait rises far above the catch to come down at the ball's speed, where the
-            # ball falls onto the open fingers)
+        only VIA_ACROSS of the way across, so the hand drops clear of the ball beside it.
+
+        A long wait (MEET_LONG and MEET_FULL more) goes to the catch point first, at rest, and from there
+        makes the meet of MEET_LONG: one quintic over the whole wait rises far above the catch to come down
+        at the ball's speed, where the ball falls onto the open fingers. So for a meet that matches part of
+        the fall too (a 4 falling faster than MATCH_TOP): in 450 the right hand, empty for a beat after its
+        4, rose 0.5 m above the catch into that 4 coming down. Waiting at the catch point, 40 s at eight
+        juggler heights (1.65-1.85 m), 450 keeps every ball at 5 (0 before), 720 at 5 (3), 1564 at 7 (4),
+        5155 at 8 (5), 4413 at 2 (3)."""
+        start = t_c - MEET_LONG
+        if not (pass_ or above) and start - t0 >= MEET_FULL:
             wait = Quintic(t0, start, p0, v0, a0, point, np.zeros(3), np.zeros(3))
-            return Chain(wait, _lined_up(start, t_c, point, np.zeros(3), np.zeros(3), point, vel))
+            rest = np.zeros(3)
+            meet = _lined_up(start, t_c, point, rest, rest, point, vel) if full else \
+                Quintic(start, t_c, point, rest, rest, point, vel, G)
+            return Chain(wait, meet)
+        if full and not pass_ and not above:
+            return _lined_up(t0, t_c, p0, v0, a0, point, vel)
         t_via = t_c - VIA_LEAD
         if not (pass_ or above) or p0[2] - point[2] < VIA_ABOVE or t_via - t0 < VIA_LEAD:
             return Quintic(t0, t_c, p0, v0, a0, point, vel, G)

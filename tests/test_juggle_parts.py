@@ -97,7 +97,7 @@ def test_a_long_wait_for_a_fast_ball_waits_at_the_catch_point_then_meets_it():
     t0, t_c = 0.35, 1.08
     p0, v0, a0 = np.array([0.34, -0.16, 1.30]), np.array([0.0, -0.2, 3.0]), np.array([0.0, 0.0, -15.0])
     point, vel = np.array([0.30, -0.32, 1.23]), np.array([0.0, 0.0, -3.7])
-    path = juggle_hand.Hand._meet_path(None, t0, t_c, p0, v0, a0, point, vel, pass_=False, full=False)
+    path = juggle_hand.Hand._meet_path(t0, t_c, p0, v0, a0, point, vel, pass_=False, full=False)
     start = t_c - juggle_hand.MEET_LONG
     p, v, _ = path.state(start)
     assert p == pytest.approx(point) and v == pytest.approx(np.zeros(3), abs=1e-9)

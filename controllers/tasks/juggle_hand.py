@@ -237,7 +237,8 @@ class Hand:
         under = centre[2] - v[2] * taus + 0.5 * G[2] * taus ** 2 - SEAT
         return bool(np.any(self.seg.at(t_c - taus)[:, 2] > under - ABOVE_MARGIN))
 
-    def _meet_path(self, t0, t_c, p0, v0, a0, point, vel, pass_, full, above=False):
+    @staticmethod
+    def _meet_path(t0, t_c, p0, v0, a0, point, vel, pass_, full, above=False):
         """A quintic to the catch. A meet that matches the ball's velocity in full (`full`) lines up under
         the ball first (_lined_up); one for a pass (a 1) seen from high above is two quintics: first down
         under the catch point, then up to it, so the hand does not come down on the low ball on its way
@@ -251,14 +252,13 @@ class Hand:
         4, rose 0.5 m above the catch into that 4 coming down. Waiting at the catch point, 40 s at eight
         juggler heights (1.65-1.85 m), 450 keeps every ball at 5 (0 before), 720 at 5 (3), 1564 at 7 (4),
         5155 at 8 (5), 4413 at 2 (3)."""
-        start = t_c - MEET_LONG
+        start, rest = t_c - MEET_LONG, np.zeros(3)
         if not (pass_ or above) and start - t0 >= MEET_FULL:
-            wait = Quintic(t0, start, p0, v0, a0, point, np.zeros(3), np.zeros(3))
-            rest = np.zeros(3)
-            meet = _lined_up(start, t_c, point, rest, rest, point, vel) if full else \
-                Quintic(start, t_c, point, rest, rest, point, vel, G)
+            wait = Quintic(t0, start, p0, v0, a0, point, rest, rest)
+            meet = (_lined_up(start, t_c, point, rest, rest, point, vel) if full
+                    else Quintic(start, t_c, point, rest, rest, point, vel, G))
             return Chain(wait, meet)
-        if full and not pass_ and not above:
+        if full and not (pass_ or above):
             return _lined_up(t0, t_c, p0, v0, a0, point, vel)
         t_via = t_c - VIA_LEAD
         if not (pass_ or above) or p0[2] - point[2] < VIA_ABOVE or t_via - t0 < VIA_LEAD:

@@ -342,8 +342,9 @@ class Hand:
         the dwell in proportion to their speed, at one steady upward push, the shallowest scoop the dwell
         allows. A release capped far below where that push would end (_capped_scoop) pushes harder, from
         no lower than the bent arm reaches: 744's was planned 10 cm under it (0.88 m against 0.98), the arm
-        hung straight, and the push up from there swung the palm 0.3-0.5 m/s forward and back. Kept above it, 40 s at eight juggler
-        heights (1.65-1.85 m): 4633 keeps every ball at 8 (6 before), 5623 at 7 (4), 73 at 5 (3), 753 at 3 (1)."""
+        hung straight, and the push up from there swung the palm 0.3-0.5 m/s forward and back. Kept above
+        it, 40 s at eight juggler heights (1.65-1.85 m): 4633 keeps every ball at 8 (6 before), 5623 at 7
+        (4), 73 at 5 (3), 753 at 3 (1)."""
         pr, vr, ar = self.release
         dwell = t1 - t0
         t_dec, fall, rise = _scoop(dwell, v0, vr)

@@ -108,7 +108,8 @@ def test_a_shower_keeps_going_one_hand_high_every_throw_crossing():
 
 @pytest.mark.parametrize("pattern, balls", [("423", 3), ("4", 4), ("552", 4), ("5", 5), ("53", 4), ("35", 4),
                                              ("5241", 3), ("534", 4), ("453", 4), ("633", 4),
-                                             ("645", 5), ("73", 5), ("636", 5), ("450", 3)])
+                                             ("645", 5), ("73", 5), ("636", 5), ("450", 3),
+                                             ("64", 5), ("62", 4)])
 def test_siteswaps_with_holds_fast_fives_and_four_or_five_balls_keep_going(pattern, balls):
     """552's and the 5-ball cascade's 5s fall faster than the hand matches (juggle_patterns.MATCH_TOP); in 53
     and 5241 the hand that throws a 5 is high above the next, slower ball it catches (juggle_hand._from_above);
@@ -118,7 +119,8 @@ def test_siteswaps_with_holds_fast_fives_and_four_or_five_balls_keep_going(patte
     gentle grip opens early for its 6s (juggle_hand.HIGH_LEAD); 73's 7s push up from no lower than the bent
     arm reaches (juggle_ik.lowest); 636 has no start without a 6, and throws its first 6 from a catch
     (juggle_program.AIR_HIGHEST); 450's hands wait a beat at the catch point for the 4s they do not match in
-    full (juggle_hand.Hand._meet_path)."""
+    full (juggle_hand.Hand._meet_path); 64's and 62's 6s, two beats apart from one hand, take the wide path
+    (juggle_patterns.wide_sixes)."""
     result = simulate(juggle.scenario(juggle.Settings(seconds=30.0, pattern=pattern)))
     assert result.trace.arrays()["sig_ball_pos"].shape[1] == balls
     assert not kinds(result, "drop") and not kinds(result, "collision")

@@ -1,10 +1,14 @@
 """Siteswaps: the average and permutation rules, landing states, transitions, and the timing checks."""
+import numpy as np
 import pytest
 
 from active_motion.controllers.errors import InputError
 from active_motion.controllers.tasks import juggle_patterns as jp
 from active_motion.controllers.tasks import juggle_program as jpg
 from active_motion.controllers.tasks import siteswap
+from active_motion.controllers.tasks.juggle_control import CLEAR
+from active_motion.controllers.tasks.juggle_model import BALL_RADIUS
+from active_motion.controllers.tasks.juggle_plan import flight as flight_at, throw_velocity
 
 
 @pytest.mark.parametrize("text, balls", [("3", 3), ("51", 3), ("42", 3), ("531", 3), ("441", 3), ("522", 3),
@@ -158,3 +162,30 @@ def test_a_first_six_with_no_lower_start_is_thrown_from_a_catch():
     program = jpg.Program([jp.resolve("633")])
     held, _ = program.start(0.3)
     assert sorted(held) == [0, 1] and program.slot(0).t == 0.3
+
+
+def _closest_same_hand_sixes(p):
+    """How close two 6s a hand throws two beats apart come, each from its release to its catch point."""
+    right, flight = 1, 6 * p.beat - p.dwell
+    start, end = np.array(jp.release_point(p, right, 6, 6)), np.array(jp.catch_point(p, right, 6, 6))
+    v = throw_velocity(start, end, flight, 0.001)
+    taus = np.linspace(2 * p.beat, flight, 400)    # both in the air: from the second one's release
+    return np.linalg.norm(flight_at(start, v, taus, 0.001) - flight_at(start, v, taus - 2 * p.beat, 0.001), axis=1).min()
+
+
+def test_sixes_a_hand_throws_two_beats_apart_pass_clear_of_each_other(monkeypatch):
+    """On the self path (in 15 cm, out 31 cm) two 6s of 64 from the right hand cross 6.4 cm apart, less than a
+    ball's 7 cm: the wide path spreads them (juggle_patterns.wide_sixes). Patterns whose hands never throw 6s
+    two beats apart keep the self path."""
+    wide = ["64", "62", "60", "366", "2226", "2266", "2464", "036"]
+    plain = ["633", "645", "612", "264", "4633", "1564", "456", "cascade", "fountain"]
+    assert all(jp.wide_sixes(jp.resolve(t)) for t in wide) and not any(jp.wide_sixes(jp.resolve(t)) for t in plain)
+    p = jp.resolve("64")
+    assert abs(jp.catch_point(p, 1, 6, 6)[1]) - abs(jp.release_point(p, 1, 6, 6)[1]) > 0.2
+    assert _closest_same_hand_sixes(p) > 2 * BALL_RADIUS + CLEAR
+    monkeypatch.setitem(jp.GEOMETRY, "wide", jp.GEOMETRY["self"])
+    assert _closest_same_hand_sixes(p) < 2 * BALL_RADIUS
+    monkeypatch.undo()
+    # elsewhere a 6 keeps the self path, as 4s do
+    q = jp.resolve("645")
+    assert jp.release_point(q, 1, 6, 6)[1] == -jp.GEOMETRY["self"]["release"]

@@ -9,8 +9,8 @@ Named patterns:
   balls going in a column of 4s, the left hand one ball, every throw the same 4 in height, the left
   throwing on alternate left beats (the 0). 42 would leave the left hand holding its ball still.
 Any other vanilla siteswap with 3 to 5 balls juggles with the same geometry by throw: odd throws cross
-like the cascade, even ones rise inside and fall outside the same hand, 1s are quick low passes, 2s are
-held, 0s are empty beats.
+like the cascade, even ones rise inside and fall outside the same hand (6s wider where a hand throws them
+two beats apart, `wide_sixes`), 1s are quick low passes, 2s are held, 0s are empty beats.
 
 Timing: throws fall on beats b apart, hands alternating, and a ball stays in the hand for the dwell D
 before it is thrown again, so a throw of n flies n b - D. Shannon's theorem (F + D) H = (V + D) N,
@@ -53,7 +53,17 @@ GEOMETRY = {
     # of each other at 13 cm, so a throw 1 cm off hit the falling ball
     "self": {"release": 0.15, "catch": 0.31},
     "pass": {"release": 0.16, "catch": 0.10},   # a 1 hops across, low, from outside the passing hand's footprint
+    # a 6 in a pattern where a hand throws 6s two beats apart (wide_sixes): each of its 6s drifts 24 cm out
+    # instead of 16, so two of them cross 2 b / F of that drift apart, 9.6 cm at the default timing (6.4 cm
+    # on the self path: under a ball's 7 cm, and 64, 62 and 60 met at the tops of their 6s every cycle)
+    "wide": {"release": 0.12, "catch": 0.36},
 }
+#: the same hand's throw two beats before a 6 that makes the pattern's 6s wide: another 6 (the crossing
+#: above), or an empty beat or a hold before it, which leave the hand's next 6 two beats after its last one
+#: (2226, 2266, 2464). Measured, 30 s of every siteswap up to four throws: at 1.75 m 187 keep every ball
+#: instead of 143, at 1.65 m 130 instead of 114, and none fewer at either; over 40 s at eight juggler heights
+#: 64, 62, 60 and 366 keep every ball at 8 (0 or 1 before), 6222 at 6 (1), 2266 and 2464 at 5 (1), 636 at 7 (8)
+WIDE_AFTER = (0, 2, 6)
 #: heights. The hand turns a ball's fall into the next throw at one steady upward push, the shallowest
 #: scoop the dwell allows; that puts the catch v_c^2 D / (2 (v_c + v_r)) above the bottom of the scoop
 #: and the release v_r^2 D / (2 (v_c + v_r)) above it. So a fast ball is caught high and a slow throw
@@ -120,6 +130,18 @@ def kind(value):
     return "cross" if value % 2 else "self"
 
 
+def wide_sixes(p):
+    """Whether p's 6s take the wide path: a hand throws one two beats after a 6, a hold or an empty beat."""
+    n = len(p.values)
+    return any(v == 6 and p.values[(i - 2) % n] in WIDE_AFTER for i, v in enumerate(p.values))
+
+
+def lateral(p, value, end):
+    """How far out from the midline (m, for a 1.75 m juggler) a throw of `value` in p leaves the hand (`end`
+    "release") or lands in the other one ("catch")."""
+    return GEOMETRY["wide" if value == 6 and wide_sixes(p) else kind(value)][end]
+
+
 def speed(p, value):
     """The vertical speed a throw of `value` leaves the hand with (about g F / 2), 0 for holds."""
     if value in (None, 0, 2):
@@ -163,13 +185,13 @@ def rest_push(vz, size=1.0):
 def release_point(p, hand, arrives, value):
     """Where `hand` (0 left, 1 right) releases a throw of `value`, the ball having come by `arrives`."""
     side = 1.0 if hand == 0 else -1.0
-    return (X_HANDS * p.size, side * GEOMETRY[kind(value)]["release"] * p.size, _heights(p, arrives, value)[1])
+    return (X_HANDS * p.size, side * lateral(p, value, "release") * p.size, _heights(p, arrives, value)[1])
 
 
 def catch_point(p, hand, arrives, value):
     """Where `hand` catches a ball arriving from a throw of `arrives`, to throw it on as `value`."""
     side = 1.0 if hand == 0 else -1.0
-    return (X_HANDS * p.size, side * GEOMETRY[kind(arrives)]["catch"] * p.size, _heights(p, arrives, value)[0])
+    return (X_HANDS * p.size, side * lateral(p, arrives, "catch") * p.size, _heights(p, arrives, value)[0])
 
 
 def rest_point(hand, size=1.0):

@@ -292,3 +292,18 @@ def test_a_gentle_grip_opens_early_for_a_high_throw():
         assert hand._open_lead() == grip.lead
         hand.value = 6
         assert hand._open_lead() == (jh.HIGH_LEAD if grip is jh.GRIPS["gentle"] else grip.lead)
+
+
+def test_the_balls_in_the_air_at_the_start_are_placed_clear_of_each_other():
+    """In 2675 a 7 in the air at the start came down through the top of a 6, 2.4 cm from it with any release
+    shift aimed back at its catch: its whole flight moves along x instead (juggle.START_MOVES), its catch too."""
+    scn = juggle.scenario(juggle.Settings(seconds=1.0, pattern="2675"))
+    ctrl = scn.controller
+    flights = [(*ctrl.planned[b], ctrl.rec.catch_due[b]) for b in sorted(ctrl.planned)]
+    assert len(flights) >= 3
+    gaps = [juggle._gap(a, b, scn.model.opt.timestep) for i, a in enumerate(flights) for b in flights[:i]]
+    assert min(gaps) >= 2 * juggle.BALL_RADIUS + juggle.CLEAR
+    lands = [a[1] + a[2] * (a[3] - a[0]) for a in flights]
+    assert max(abs(x - jp.X_HANDS) for x, _, _ in lands) > 2 * juggle.BALL_RADIUS - 1e-6    # a moved catch
+    result = simulate(scn)
+    assert not kinds(result, "collision") and not kinds(result, "drop")

@@ -170,14 +170,25 @@ def start(model, data, ctrl, geo):
     ctrl.hist[:] = data.qpos[ctrl.ball_qpos].reshape(ctrl.nb, 3)
 
 
+#: where no release shift clears, the start moves a ball's whole flight along x by these many radii, its catch
+#: too (the catching hand meets the ball where its fitted flight goes): in 2675 a 7 came down through the top
+#: of a 6 at the start, 2.4 cm from it at best with a shifted release aimed back at the same catch, and 10.6 cm
+#: with its whole flight moved three radii. Measured, every siteswap up to four throws, 30 s: 4 more keep every
+#: ball at 1.75 m and at 1.65 m (2675 and its rotations), none fewer
+START_MOVES = (2, -2, 3, -3)
+
+
 def _clear_start(placed, p0, thrown, catch, t_catch, dt):
     """(release, velocity) of a ball in the air at the start: its throw as planned, or moved along x as
     collision avoidance moves a throw (juggle_control.avoid) where it would pass a ball already placed
-    closer than two radii plus the clearance (two 5s of the 5-ball cascade's start met at their peaks)."""
+    closer than two radii plus the clearance (two 5s of the 5-ball cascade's start met at their peaks),
+    else its whole flight moved (START_MOVES)."""
     best = None
-    for k in (0,) + AVOID_SHIFTS:
-        p = p0 + np.array([k * BALL_RADIUS, 0.0, 0.0])
-        v = throw_velocity(p, catch, t_catch - thrown.t, dt)
+    tries = [(k, False) for k in (0,) + AVOID_SHIFTS] + [(k, True) for k in START_MOVES]
+    for k, whole in tries:
+        move = np.array([k * BALL_RADIUS, 0.0, 0.0])
+        p = p0 + move
+        v = throw_velocity(p, catch + move if whole else catch, t_catch - thrown.t, dt)
         gap = min((_gap((thrown.t, p, v, t_catch), other, dt) for other in placed), default=np.inf)
         if gap >= 2 * BALL_RADIUS + CLEAR:
             return p, v

@@ -53,7 +53,7 @@ GEOMETRY = {
     # of each other at 13 cm, so a throw 1 cm off hit the falling ball
     "self": {"release": 0.15, "catch": 0.31},
     "pass": {"release": 0.16, "catch": 0.10},   # a 1 hops across, low, from outside the passing hand's footprint
-    # a 6 in a pattern where a hand throws 6s two beats apart (wide_sixes): each of its 6s drifts 24 cm out
+    # a 6 in a pattern where a hand throws 6s two beats apart (wide_sixes, WIDE_AFTER): each drifts 24 cm out
     # instead of 16, so two of them cross 2 b / F of that drift apart, 9.6 cm at the default timing (6.4 cm
     # on the self path: under a ball's 7 cm, and 64, 62 and 60 met at the tops of their 6s every cycle)
     "wide": {"release": 0.12, "catch": 0.36},
@@ -138,7 +138,7 @@ def wide_sixes(p):
 
 def lateral(p, value, end):
     """How far out from the midline (m, for a 1.75 m juggler) a throw of `value` in p leaves the hand (`end`
-    "release") or lands in the other one ("catch")."""
+    "release") or is caught ("catch")."""
     return GEOMETRY["wide" if value == 6 and wide_sixes(p) else kind(value)][end]
 
 

@@ -20,11 +20,11 @@ AIR_START = 0.1       # s: balls in the air at the start left their hand at leas
 #: at eight juggler heights (1.65-1.85 m) 633 then kept every ball at all eight (at six started on its 6),
 #: and 645 at four (three)
 REST_HIGHEST = 5
-#: the highest first throw made from a catch where no start has it low enough from rest: its ball starts in the
-#: air and the hand, empty, meets it first. Of every siteswap up to four throws, 30 s at 1.75 m, 8 more keep every
-#: ball and none fewer (7 more at 1.65 m); over 40 s at eight juggler heights 036 keeps every ball at 8 (2 from
-#: rest), 636 at 8 (0), 063 at 7 (2), 267 at 4 (2), and 612 still at 8. A 7 stays from rest: 73 kept its balls
-#: at 1.75 m only from rest, 37 only from the air
+#: the highest first throw made from a catch where no start has it low enough from rest: its ball starts in the air and
+#: the hand, empty, meets it first. Of every siteswap up to four throws, 30 s at 1.75 m, 8 more keep every ball and none
+#: fewer (7 more at 1.65 m); over 40 s at eight juggler heights 036 keeps every ball at 8 (2 from rest), 636 at 8 (0; 7
+#: with wide 6s, juggle_patterns.wide_sixes), 063 at 7 (2), 267 at 4 (2), 612 still at 8. A 7 stays from rest: 73 kept
+#: its balls at 1.75 m only from rest, 37 only from the air
 AIR_HIGHEST = 6
 #: s from the start to that first catch, at least (beat 0 comes later if need be), about the longest meet
 #: (juggle_hand.MEET_LONG): at 0.2 s 1627 and 6271 lost their balls, at 0.3 s fewer patterns kept theirs

@@ -68,7 +68,7 @@ class ACTIVE_MOTION_PT_juggle(TaskPanel, bpy.types.Panel):
     bl_idname = "ACTIVE_MOTION_PT_juggle"
     task = "juggle"
     fields = ("mode", "pattern", "schedule", "use_dwell", "dwell", "use_flight", "flight", "seconds", "fps",
-              "height", "mass", "seed")
+              "height", "mass", "variation", "seed")
 
     def shown(self, settings, name):
         if name in ("pattern", "schedule"):

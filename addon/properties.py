@@ -97,6 +97,8 @@ class JuggleSettings(CommonSettings, bpy.types.PropertyGroup):
                           soft_min=0.9, soft_max=2.2, unit="LENGTH")
     mass: FloatProperty(name="Juggler Mass", description="The juggler's mass in kg", default=75.0,
                         soft_min=12.0, soft_max=160.0)
+    variation: FloatProperty(name="Variation", description="Seeded scatter of each throw's aim and height, "
+                             "so no two throws are alike (0 none, 1 most)", default=0.0, min=0.0, max=1.0)
 
 
 def _swing_fields(s):
@@ -123,7 +125,7 @@ def _unicycle_fields(s):
 
 
 def _juggle_fields(s):
-    out = {"seconds": s.seconds, "height": s.height, "mass": s.mass, "seed": s.seed}
+    out = {"seconds": s.seconds, "height": s.height, "mass": s.mass, "variation": s.variation, "seed": s.seed}
     out["pattern" if s.mode == "PATTERN" else "schedule"] = (
         s.pattern if s.mode == "PATTERN" else s.schedule)
     if s.use_dwell:

@@ -102,6 +102,23 @@ def test_a_bad_schedule_changes_nothing(registered):
     assert (_counts(), registered.frame_end) == before
 
 
+def test_every_panel_setting_reaches_the_core(registered):
+    """Each task's panel shows fields of its PropertyGroup, and what the operator hands the core is a valid
+    Settings of that task (the juggler's variation included)."""
+    from active_motion.addon import panels
+    from active_motion.addon.properties import CORE_FIELDS
+    from active_motion.controllers import tasks
+
+    for panel in panels.CLASSES:
+        for name in getattr(panel, "fields", ()):
+            assert hasattr(getattr(registered.active_motion, panel.task), name), (panel.task, name)
+    registered.active_motion.juggle.variation = 0.4
+    for task, fields in CORE_FIELDS.items():
+        core = fields(getattr(registered.active_motion, task))
+        tasks.load(task).Settings(**core).resolved()
+    assert CORE_FIELDS["juggle"](registered.active_motion.juggle)["variation"] == pytest.approx(0.4)
+
+
 def test_save_and_reopen_keeps_settings_and_animation(registered, tmp_path):
     s = registered.active_motion.swing
     s.seconds, s.schedule, s.start_angle = 4.0, "pump:4", 12.0

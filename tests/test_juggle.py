@@ -172,12 +172,40 @@ def test_same_seed_same_trace():
         assert np.array_equal(runs[0][key], runs[1][key]), key
 
 
+def _catch_spread(result):
+    """The standard deviation (m) of where each hand catches, across and in depth, after the start."""
+    a = result.trace.arrays()
+    spread = []
+    for hand in (0, 1):
+        at = [a["sig_ball_pos"][np.searchsorted(a["t"], e["t"]), e["ball"], :2]
+              for e in kinds(result, "catch") if e["hand"] == hand and e["t"] > 3.0]
+        spread.append(np.std(at, axis=0))
+    return np.array(spread)
+
+
+def test_variation_scatters_every_throw_and_the_feedback_laws_keep_the_balls(cascade):
+    """The paper's Discussion: exactly repeated motion looks robot-like. --variation scatters each throw's aim
+    and height (seeded); the catching hand, phase correction and collision avoidance absorb it."""
+    varied = simulate(juggle.scenario(juggle.Settings(seconds=20.0, pattern="cascade", variation=1.0, seed=5)))
+    assert not kinds(varied, "drop") and not kinds(varied, "collision")
+    rate, ballistic, _ = _metrics(varied)
+    assert rate >= 1.5 and ballistic >= 0.98
+    plain, scattered = _catch_spread(cascade), _catch_spread(varied)
+    assert (scattered > 0.005).all() and (scattered > 3 * plain).all(), (plain, scattered)
+    again = simulate(juggle.scenario(juggle.Settings(seconds=20.0, pattern="cascade", variation=1.0, seed=5)))
+    other = simulate(juggle.scenario(juggle.Settings(seconds=20.0, pattern="cascade", variation=1.0, seed=6)))
+    assert np.array_equal(varied.trace.arrays()["qpos"], again.trace.arrays()["qpos"])
+    assert not np.array_equal(varied.trace.arrays()["qpos"], other.trace.arrays()["qpos"])
+
+
 @pytest.mark.parametrize("settings, option", [
     (dict(pattern="432"), "--pattern"),
     (dict(schedule="cascade:5,juggle:5"), "--schedule"),
     (dict(pattern="cascade", dwell=0.9, flight=0.3), "--dwell"),
     (dict(pattern="cascade", schedule="cascade:5"), "--schedule"),
     (dict(schedule="cascade:5,4:5"), "--schedule"),
+    (dict(pattern="cascade", variation=1.5), "--variation"),
+    (dict(pattern="cascade", variation=float("nan")), "--variation"),
 ])
 def test_bad_settings_are_refused(settings, option):
     with pytest.raises(InputError) as e:

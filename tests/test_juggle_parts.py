@@ -1,4 +1,5 @@
-"""The juggler's parts on their own: inverse kinematics against MuJoCo's forward kinematics, and paths."""
+"""The juggler's parts on their own: inverse kinematics against MuJoCo's forward kinematics, paths and the
+throws' scatter."""
 import mujoco
 import numpy as np
 import pytest
@@ -7,6 +8,7 @@ from active_motion.controllers import bodies
 from active_motion.controllers.tasks import juggle_hand, juggle_ik as ik, juggle_model
 from active_motion.controllers.tasks.juggle_model import ARM_JOINTS, SIDES
 from active_motion.controllers.tasks.juggle_plan import G, Axes, Chain, Quintic
+from active_motion.controllers.tasks.juggle_scatter import AIM_SPREAD, CLIP, TIME_SPREAD, Scatter
 
 
 @pytest.fixture(scope="module")
@@ -108,3 +110,18 @@ def test_a_long_wait_for_a_fast_ball_waits_at_the_catch_point_then_meets_it():
     one = Quintic(t0, t_c, p0, v0, a0, point, vel, G)
     assert one.at(ts)[:, 2].max() > point[2] + 0.4            # the one quintic climbs into the ball's path
     assert path.at(ts)[:, 2].max() < one.at(ts)[:, 2].max() - 0.2
+
+
+def test_scatter_draws_once_per_throw_within_its_bounds_and_nothing_at_zero():
+    assert Scatter(np.random.default_rng(0), 0.0)(3) is None
+    scatter = Scatter(np.random.default_rng(0), 1.0)
+    draws = [scatter(k) for k in range(200)]
+    assert scatter(199) is draws[199]                  # a beat asking again gets its own draw back
+    aims = np.array([d[0] for d in draws])
+    stretch = np.array([d[1] for d in draws])
+    assert (aims[:, 2] == 0).all() and np.abs(aims[:, :2]).max() <= CLIP * AIM_SPREAD + 1e-12
+    assert np.abs(stretch - 1).max() <= CLIP * TIME_SPREAD + 1e-12
+    assert np.std(aims[:, :2]) > 0.5 * AIM_SPREAD     # a spread, not a constant
+    again = Scatter(np.random.default_rng(0), 1.0)
+    assert all(np.array_equal(again(k)[0], draws[k][0]) for k in range(200))
+    assert len(scatter.drawn) <= 65                      # old beats are forgotten

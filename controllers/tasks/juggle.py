@@ -11,11 +11,12 @@ from ..sim import Scenario
 from . import juggle_ik as ik
 from . import juggle_model
 from . import juggle_patterns as jp
-from .common import check_seconds
+from .common import check_range, check_seconds
 from .juggle_control import AVOID_SHIFTS, CLEAR, JuggleController
 from .juggle_model import BALL_RADIUS, SEAT
 from .juggle_plan import flight, throw_velocity
 from .juggle_program import Program, hand_of
+from .juggle_scatter import Scatter
 
 CONTROL_DT = 0.01     # re-plan and servo targets at 100 Hz (the notes: every 10 ms is enough)
 FIRST_THROW = 0.3     # s: the right hand's first throw, from rest
@@ -32,6 +33,7 @@ class Settings:
     flight: float = None
     height: float = 1.75
     mass: float = 75.0
+    variation: float = 0.0
     seed: int = 0
 
     def resolved(self):
@@ -48,9 +50,10 @@ class Settings:
             seconds = sum(s for _, s in plan) if plan else DEFAULT_SECONDS
         check_seconds(seconds)
         bodies.check_human(self.height, self.mass)
+        variation = check_range("--variation", self.variation, 0, 1, "a number, 0 for none")
         return Settings(float(seconds), None if pattern is None else str(pattern).strip().lower(),
                         self.schedule and ",".join(f"{p.name}:{s:g}" for p, s in plan), self.dwell, self.flight,
-                        float(self.height), float(self.mass), int(self.seed))
+                        float(self.height), float(self.mass), variation, int(self.seed))
 
 
 OPTIONS = [
@@ -60,6 +63,7 @@ OPTIONS = [
     ("--flight", "flight", float, "seconds of flight of the pattern's average throw (Shannon's F)"),
     ("--height", "height", float, "the juggler's height in metres (default 1.75)"),
     ("--mass", "mass", float, "the juggler's mass in kg (default 75)"),
+    ("--variation", "variation", float, "0..1: seeded scatter of each throw's aim and height, so no two are alike"),
 ]
 
 
@@ -95,11 +99,12 @@ def scenario(settings):
     model = spec.compile()
     data = mujoco.MjData(model)
     program = Program(patterns, current=index[0])
-    ctrl = JuggleController(model, data, geo, program, n_balls, CONTROL_DT)
+    ctrl = JuggleController(model, data, geo, program, n_balls, CONTROL_DT,
+                            Scatter(np.random.default_rng(s.seed), s.variation))
     ctrl.schedule = _switch_times(plan, index)
     start(model, data, ctrl, geo)
     params = {"seconds": s.seconds, "pattern": s.pattern, "schedule": s.schedule, "dwell": s.dwell,
-              "flight": s.flight, "height": s.height, "mass": s.mass}
+              "flight": s.flight, "height": s.height, "mass": s.mass, "variation": s.variation}
     meta = {"patterns": [p.name for p in patterns],
             "pattern_timing": [{"name": p.name, "siteswap": "".join(map(str, p.values)), "beat": p.beat,
                                 "dwell": p.dwell, "flight": p.flight} for p in patterns]}

@@ -47,8 +47,9 @@ class JuggleController:
                      "sig_pattern": ()}
     derived_signals = tuple(signal_shapes)
 
-    def __init__(self, model, data, geo, program, n_balls, control_dt):
+    def __init__(self, model, data, geo, program, n_balls, control_dt, scatter=None):
         self.model, self.data, self.geo, self.program = model, data, geo, program
+        self.scatter = scatter                        # juggle_scatter.Scatter: each throw's variation, or None
         self.dt, self.nb = control_dt, n_balls
         self.step_dt = model.opt.timestep
         self.signal_shapes = dict(self.signal_shapes, sig_ball_pos=(n_balls, 3), sig_ball_vel=(n_balls, 3),
@@ -239,7 +240,8 @@ class JuggleController:
     def release_state(self, side, slot, at=None, shift=0.0, t_throw=None, rested=False):
         """Palm position, velocity and acceleration at the release of the throw on `slot`: at the pattern's
         release point or at `at` where the carry puts it, moved `shift` in x (collision avoidance), thrown
-        at the beat's time or at `t_throw` (a ball caught too late to throw on time).
+        at the beat's time or at `t_throw` (a ball caught too late to throw on time), and aimed at its catch
+        or, under --variation, at the throw's own scatter about it (juggle_scatter).
 
         The palm arrives falling with gravity's acceleration, as the ball will (the meet's mirror), so the
         cup stops pushing at the release itself. Arriving at zero acceleration, it went on pushing the ball
@@ -252,8 +254,12 @@ class JuggleController:
         target = self.program.slot(slot.k + slot.value)
         lift = np.array([0.0, 0.0, SEAT])
         span = target.catch_time - (self.program.throw_time(slot.k) if t_throw is None else t_throw)
+        aim = np.array(target.catch_point) + lift
+        scatter = self.scatter(slot.k) if self.scatter is not None else None
+        if scatter is not None:     # --variation: this throw's own aim and height
+            aim, span = aim + scatter[0], span * scatter[1]
         acc = np.zeros(3) if rested or slot.value == 1 else G.copy()
-        return pos, throw_velocity(pos + lift, np.array(target.catch_point) + lift, span, self.step_dt), acc
+        return pos, throw_velocity(pos + lift, aim, span, self.step_dt), acc
 
     def avoid(self, side, slot, release):
         """Collision avoidance: 0, or the x shift of the release that clears every ball in the air.

@@ -69,7 +69,7 @@ class Settings:
             per_rider[side] = ext if value is None else check_range(
                 f"--extension-{side}", value, 0, 1, "the knee extension (0 none, 1 full)")
             check_rider(side, getattr(self, f"height_{side}"), getattr(self, f"mass_{side}"))
-        variation = check_range("--variation", self.variation, 0, 1, "a number from 0 (none) to 1")
+        variation = check_range("--variation", self.variation, 0, 1, "a number, 0 for none")
         return Settings(float(self.seconds), ext, per_rider["left"], per_rider["right"], float(self.height_left),
                         float(self.mass_left), float(self.height_right), float(self.mass_right), variation,
                         int(self.seed))

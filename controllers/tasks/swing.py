@@ -38,7 +38,7 @@ class Settings:
         if not (math.isfinite(self.start_angle) and -80 < self.start_angle < 80):
             raise InputError("--start-angle", self.start_angle, "degrees strictly between -80 and 80")
         bodies.check_human(self.height, self.mass)
-        check_range("--variation", self.variation, 0, 1, "a number from 0 (none) to 1")
+        check_range("--variation", self.variation, 0, 1, "a number, 0 for none")
         return Settings(seconds, sched.to_text(plan), float(self.start_angle), float(self.height),
                         float(self.mass), float(self.variation), int(self.seed))
 

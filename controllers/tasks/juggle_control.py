@@ -47,9 +47,9 @@ class JuggleController:
                      "sig_pattern": ()}
     derived_signals = tuple(signal_shapes)
 
-    def __init__(self, model, data, geo, program, n_balls, control_dt, scatter=None):
+    def __init__(self, model, data, geo, program, n_balls, control_dt, scatter):
         self.model, self.data, self.geo, self.program = model, data, geo, program
-        self.scatter = scatter                        # juggle_scatter.Scatter: each throw's variation, or None
+        self.scatter = scatter                        # juggle_scatter.Scatter: each throw's variation
         self.dt, self.nb = control_dt, n_balls
         self.step_dt = model.opt.timestep
         self.signal_shapes = dict(self.signal_shapes, sig_ball_pos=(n_balls, 3), sig_ball_vel=(n_balls, 3),
@@ -255,7 +255,7 @@ class JuggleController:
         lift = np.array([0.0, 0.0, SEAT])
         span = target.catch_time - (self.program.throw_time(slot.k) if t_throw is None else t_throw)
         aim = np.array(target.catch_point) + lift
-        scatter = self.scatter(slot.k) if self.scatter is not None else None
+        scatter = self.scatter(slot.k)
         if scatter is not None:     # --variation: this throw's own aim and height
             aim, span = aim + scatter[0], span * scatter[1]
         acc = np.zeros(3) if rested or slot.value == 1 else G.copy()

@@ -127,8 +127,12 @@ class Runner:
                     step = target
                     if cursor % WARNING_EVERY == 0 or cursor == stop - 1:
                         self._check_warnings()
+                if flag & (SAMPLE | CONTROL):
+                    # after mj_step, xpos (and site_xpos) still hold the previous step's frames: bring them
+                    # to the state for the samples and for the controller, so what a controller reads
+                    # never depends on how often the run is recorded (--trace-rate, --fps)
+                    kinematics(m, d)
                 if flag & SAMPLE:
-                    kinematics(m, d)  # after mj_step, xpos still holds the previous step's frames
                     if flag & TRACE:
                         sample(signals)
                     if flag & FRAME:

@@ -172,6 +172,16 @@ def test_same_seed_same_trace():
         assert np.array_equal(runs[0][key], runs[1][key]), key
 
 
+def test_the_motion_does_not_depend_on_how_often_it_is_recorded():
+    """The hands read the palms' sites; at a tick without a trace sample those held the previous physics
+    step's frames, so at --trace-rate 50 the juggle went another way (4 cm off within 1 s)."""
+    runs = {rate: simulate(juggle.scenario(juggle.Settings(seconds=1.0)), trace_rate=rate) for rate in (200.0, 50.0)}
+    every = runs[200.0].trace.arrays()["qpos"][::4]
+    sparse = runs[50.0].trace.arrays()["qpos"]
+    assert len(sparse) == len(every) and np.array_equal(sparse, every)
+    assert runs[200.0].events == runs[50.0].events
+
+
 def _catch_spread(result):
     """The standard deviation (m) of where each hand catches, across and in depth, after the start."""
     a = result.trace.arrays()

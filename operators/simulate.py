@@ -48,7 +48,18 @@ class SimulateTask:
         if context.object is not None and context.object.mode != "OBJECT":
             bpy.ops.object.mode_set(mode="OBJECT")
         bake_result(result, self.fps, context.scene)
-        self.report({"INFO"}, f"Baked {self.task}: {self.runner.scn.seconds:g} s")
+        self._report_outcome(result)
+
+    def _report_outcome(self, result):
+        """The bake's one-line report: what the task did, as a warning where it went wrong (dropped balls)."""
+        from ..controllers.tasks import outcome
+
+        summary, warnings = outcome(self.task, result.events)
+        text = f"Baked {self.task}: {self.runner.scn.seconds:g} s" + (f", {summary}" if summary else "")
+        if warnings:
+            self.report({"WARNING"}, f"{text}; " + "; ".join(warnings))
+        else:
+            self.report({"INFO"}, text)
 
     def execute(self, context):
         from ..controllers.errors import SimulationError

@@ -182,6 +182,29 @@ def test_the_motion_does_not_depend_on_how_often_it_is_recorded():
     assert runs[200.0].events == runs[50.0].events
 
 
+def test_a_bake_reports_its_catches_and_warns_of_drops_and_collisions():
+    events = [{"t": 0.3, "kind": "throw", "ball": 0, "hand": 1}, {"t": 0.8, "kind": "catch", "ball": 0, "hand": 0},
+              {"t": 1.2, "kind": "collision", "balls": [0, 1]}, {"t": 2.5, "kind": "drop", "ball": 1},
+              {"t": 2.25, "kind": "drop", "ball": 2}]
+    summary, warnings = juggle.outcome(events)
+    assert summary == "1 catch, 2 drops"
+    assert warnings == ["2 balls dropped, the first at 2.25 s", "1 ball-ball collision in the air, the first at 1.20 s"]
+    assert juggle.outcome(events[:2]) == ("1 catch, no drop", [])
+
+
+def test_the_command_line_warns_when_the_juggler_drops_a_ball(tmp_path):
+    # a dwell this short is one the juggler cannot keep: the lateral carry rolls the ball to the cup's lip,
+    # and it leaves the hand off its line (its drop at 2.3 s is what is reported, not what is tested for)
+    r = run_cli("bake", "juggle", "--seconds", "3", "--dwell", "0.16", "--flight", "0.6")
+    assert r.returncode == 0, r.stderr
+    done = [line for line in r.stderr.splitlines() if line.startswith("done: juggle")]
+    warned = [line for line in r.stderr.splitlines() if line.startswith("warning: ")]
+    assert len(done) == 1 and " catches, " in done[0] and " drop" in done[0]
+    assert ("no drop" in done[0]) == (not warned)
+    assert warned, "this timing was picked because it drops a ball; pick another if the juggler now keeps it"
+    assert "dropped, the first at" in warned[0]
+
+
 def _catch_spread(result):
     """The standard deviation (m) of where each hand catches, across and in depth, after the start."""
     a = result.trace.arrays()

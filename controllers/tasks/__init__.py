@@ -19,6 +19,13 @@ def load(task):
         raise
 
 
+def outcome(task, events):
+    """(summary, warnings) of a finished run from its events, for the command line's done line and the
+    operator's report: ("", []) for a task without an `outcome` of its own."""
+    own = getattr(load(task), "outcome", None)
+    return own(events) if own else ("", [])
+
+
 def available():
     import importlib.util
 

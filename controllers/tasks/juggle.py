@@ -13,6 +13,7 @@ from . import juggle_model
 from . import juggle_patterns as jp
 from .common import check_range, check_seconds
 from .juggle_control import AVOID_SHIFTS, CLEAR, JuggleController
+from .juggle_events import outcome  # noqa: F401 (the task's summary of a finished run, tasks.outcome)
 from .juggle_model import BALL_RADIUS, SEAT
 from .juggle_plan import flight, throw_velocity
 from .juggle_program import Program, hand_of

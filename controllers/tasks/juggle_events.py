@@ -114,6 +114,27 @@ class Recorder:
                 "sig_hand_pos": np.stack(hands, axis=1), "sig_holder": holder, "sig_pattern": pattern}
 
 
+def outcome(events):
+    """(summary, warnings) of a juggle's events for the person who baked it: the catches, and a warning
+    for dropped balls and for balls that met in the air, with the first time of each (a timing of the
+    user's own can be one the juggler cannot keep, and the bake alone would not say so)."""
+    times = {kind: [e["t"] for e in events if e["kind"] == kind] for kind in ("catch", "drop", "collision")}
+    drops, hits = times["drop"], times["collision"]
+    summary = f"{_count(len(times['catch']), 'catch', 'catches')}, " + ("no drop" if not drops else
+                                                                      _count(len(drops), "drop", "drops"))
+    warnings = []
+    if drops:
+        warnings.append(f"{_count(len(drops), 'ball', 'balls')} dropped, the first at {min(drops):.2f} s")
+    if hits:
+        warnings.append(f"{_count(len(hits), 'ball-ball collision', 'ball-ball collisions')} in the air, "
+                        f"the first at {min(hits):.2f} s")
+    return summary, warnings
+
+
+def _count(n, one, many):
+    return f"{n} {one if n == 1 else many}"
+
+
 def _kick2(v, u, fall):
     """Squared change of velocity from u to v (3 floats each) beyond gravity's `fall` in z."""
     dx, dy, dz = v[0] - u[0], v[1] - u[1], v[2] - u[2] - fall

@@ -87,12 +87,15 @@ class JuggleSettings(CommonSettings, bpy.types.PropertyGroup):
                             description="cascade, shower, fountain, or a vanilla siteswap such as 531 or 441")
     schedule: StringProperty(name="Schedule", default="cascade:15,shower:15,fountain:15,cascade:15",
                              description='Patterns with durations in seconds, e.g. "cascade:15,shower:15"')
+    # dwell and flight start at the cascade's own timing (juggle_patterns.TIMING), so ticking either box
+    # alone leaves the default pattern as it juggles: a dwell of 0.45 s with its own flight dropped two
+    # balls within 1.5 s
     use_dwell: BoolProperty(name="Set Dwell", description="Set the dwell time instead of the pattern's own")
-    dwell: FloatProperty(name="Dwell", description="Seconds a ball stays in the hand", default=0.45,
-                         min=0.0, soft_max=1.0, unit="TIME_ABSOLUTE")
+    dwell: FloatProperty(name="Dwell", description="Seconds a ball stays in the hand (the cascade's own: 0.26)",
+                         default=0.26, min=0.0, soft_max=1.0, unit="TIME_ABSOLUTE")
     use_flight: BoolProperty(name="Set Flight", description="Set the flight time instead of the pattern's own")
-    flight: FloatProperty(name="Flight", description="Seconds of flight of the pattern's average throw",
-                          default=0.6, min=0.0, soft_max=2.0, unit="TIME_ABSOLUTE")
+    flight: FloatProperty(name="Flight", description="Seconds of flight of the pattern's average throw (the "
+                          "cascade's own: 0.52)", default=0.52, min=0.0, soft_max=2.0, unit="TIME_ABSOLUTE")
     height: FloatProperty(name="Juggler Height", description="The juggler's height in metres", default=1.75,
                           soft_min=0.9, soft_max=2.2, unit="LENGTH")
     mass: FloatProperty(name="Juggler Mass", description="The juggler's mass in kg", default=75.0,

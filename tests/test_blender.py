@@ -119,6 +119,34 @@ def test_every_panel_setting_reaches_the_core(registered):
     assert CORE_FIELDS["juggle"](registered.active_motion.juggle)["variation"] == pytest.approx(0.4)
 
 
+def test_simulate_juggle_bakes_and_reports_a_drop_as_a_warning(registered):
+    from types import SimpleNamespace
+
+    from active_motion.operators.simulate import SimulateTask
+
+    registered.active_motion.juggle.seconds = 1.0
+    assert bpy.ops.active_motion.simulate_juggle() == {"FINISHED"}
+    assert "Juggler" in bpy.data.objects and "ball_0" in bpy.data.objects
+    seen = []
+    op = SimpleNamespace(task="juggle", runner=SimpleNamespace(scn=SimpleNamespace(seconds=3.0)),
+                         report=lambda kind, text: seen.append((kind, text)))
+    SimulateTask._report_outcome(op, SimpleNamespace(events=[{"t": 0.8, "kind": "catch", "ball": 0, "hand": 0}]))
+    SimulateTask._report_outcome(op, SimpleNamespace(events=[{"t": 2.0, "kind": "drop", "ball": 1}]))
+    assert seen == [({"INFO"}, "Baked juggle: 3 s, 1 catch, no drop"),
+                    ({"WARNING"}, "Baked juggle: 3 s, 0 catches, 1 drop; 1 ball dropped, the first at 2.00 s")]
+
+
+def test_setting_dwell_or_flight_starts_from_the_default_patterns_own_timing(registered):
+    from active_motion.addon.properties import CORE_FIELDS
+    from active_motion.controllers.tasks import juggle_patterns as jp
+
+    s = registered.active_motion.juggle
+    own = jp.resolve(s.pattern)
+    s.use_dwell = s.use_flight = True
+    fields = CORE_FIELDS["juggle"](s)
+    assert fields["dwell"] == pytest.approx(own.dwell) and fields["flight"] == pytest.approx(own.flight)
+
+
 def test_save_and_reopen_keeps_settings_and_animation(registered, tmp_path):
     s = registered.active_motion.swing
     s.seconds, s.schedule, s.start_angle = 4.0, "pump:4", 12.0

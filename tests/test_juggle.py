@@ -5,7 +5,7 @@ import pytest
 
 from active_motion.controllers.errors import InputError
 from active_motion.controllers.sim import simulate
-from active_motion.controllers.tasks import juggle, juggle_hand as jh, juggle_patterns as jp
+from active_motion.controllers.tasks import juggle, juggle_hand as jh, juggle_model, juggle_patterns as jp
 from active_motion.controllers.tasks.juggle_model import SEAT
 
 from conftest import run_cli
@@ -135,6 +135,24 @@ def test_a_tall_juggler_keeps_going_with_hands_placed_for_his_size():
     assert high[2] > low[2] + 0.04 and high[0] > low[0]
     result = simulate(tall)
     assert not kinds(result, "drop") and _metrics(result)[0] >= 1.5
+
+
+def test_a_heavy_jugglers_fingers_close_at_the_same_pace_and_keep_the_showers_passes():
+    """Finger and thumb weigh the hand's share of the body; their grip's cap grows with their inertia, so
+    a 110 kg juggler's close as fast as the 75 kg reference's (with the cap fixed, the shower dropped
+    every ball within 3 s)."""
+    def paddles(mass):
+        m = juggle.scenario(juggle.Settings(seconds=1.0, pattern="shower", mass=mass)).model
+        ids = [m.actuator(f"{part}_left").id for part in ("finger", "thumb")]
+        inertia = [m.dof_armature[m.jnt_dofadr[m.actuator_trnid[a, 0]]] + m.body_mass[m.jnt_bodyid[
+            m.actuator_trnid[a, 0]]] * juggle_model.FINGER_LENGTH ** 2 / 3 for a in ids]
+        return m.actuator_forcerange[ids, 1], np.array(inertia)
+
+    (cap, inertia), (heavy_cap, heavy_inertia) = paddles(75.0), paddles(110.0)
+    assert np.allclose(cap, juggle_model.GRIP_TORQUE)
+    assert np.allclose(heavy_cap / cap, heavy_inertia / inertia) and np.all(heavy_cap > 1.4 * cap)
+    result = simulate(juggle.scenario(juggle.Settings(seconds=8.0, pattern="shower", mass=110.0)))
+    assert not kinds(result, "drop") and not kinds(result, "collision")
 
 
 def test_siteswap_441_keeps_going_with_its_passes():

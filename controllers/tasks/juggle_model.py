@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from ..bodies import adult
 from ..build import Rig, Shape, add_geom, hinge, new_spec, segment_body, set_inertia
 from ..limits import rom, strength
 from ..servo import gains
@@ -49,6 +50,11 @@ ARM_JOINTS = tuple(ARM_SERVOS)
 FINGER_WN = 60.0        # finger and thumb close in about 30 ms
 FINGER_ARMATURE = 1e-5  # kg m^2: a light paddle, so the 0.15 N m grip swings it in ~40 ms
 GRIP_TORQUE = 0.15      # N m at the finger hinge: about 3 N on a ball 5 cm out (the notes' grip)
+#: the body whose finger GRIP_TORQUE is for: another body's finger and thumb get a cap in proportion to their
+#: inertia (their mass is the hand's share of the body's), so every hand closes at the same pace and pulls
+#: the same angle past the ball (juggle_hand.GRIPS). With the cap fixed, a 100 kg juggler's heavier fingers
+#: closed too slowly to hold the shower's passes (all three balls dropped within 4 s; 441 within 13 s)
+GRIP_BODY = (1.75, 75.0)
 SHOULDER_ROM = {"shoulder_abd": np.radians((-30.0, 90.0)), "shoulder_rot": np.radians((-60.0, 90.0))}
 FINGER_RANGE = np.radians((0.0, 140.0))
 
@@ -157,14 +163,20 @@ def _hand(spec, rig, fore, human, side, fore_len):
         _solid(rig, palm, Shape("cylinder", (LIP, 0.8 * LIP_OFFSET), centre, axis), capsule=True)
     palm.add_site(name=f"palm_centre_{side}", pos=[0.0, 0.0, seat_z])
     palm.add_site(name=f"seat_{side}", pos=[SEAT, 0.0, seat_z])
-    _paddle(spec, rig, palm, f"finger_{side}", (0, 0, -length), (0, -1, 0), (0, 0, -1), width, mass * HAND_SPLIT["finger"])
-    _paddle(spec, rig, palm, f"thumb_{side}", (0, m * width / 2, seat_z), (0, 0, -m), (0, m, 0), 0.06,
-            mass * HAND_SPLIT["thumb"])
+    _paddle(spec, rig, palm, f"finger_{side}", (0, 0, -length), (0, -1, 0), (0, 0, -1), width, "finger", mass)
+    _paddle(spec, rig, palm, f"thumb_{side}", (0, m * width / 2, seat_z), (0, 0, -m), (0, m, 0), 0.06, "thumb",
+            mass)
     return palm
 
 
-def _paddle(spec, rig, palm, name, pos, axis, along, width, mass):
-    """A finger or thumb: a flat paddle lying along `along` from its hinge, turned up by its joint."""
+def _paddle_inertia(mass):
+    """A paddle's inertia about its hinge (a rod of FINGER_LENGTH), with the joint's armature."""
+    return mass * FINGER_LENGTH ** 2 / 3 + FINGER_ARMATURE
+
+
+def _paddle(spec, rig, palm, name, pos, axis, along, width, part, hand_mass):
+    """A finger or thumb (`part`): a flat paddle lying along `along` from its hinge, turned up by its joint."""
+    mass = hand_mass * HAND_SPLIT[part]
     body = palm.add_body()
     body.name = name
     body.pos = np.array(pos, dtype=float)
@@ -179,8 +191,9 @@ def _paddle(spec, rig, palm, name, pos, axis, along, width, mass):
     a.name = name
     a.trntype = mujoco.mjtTrn.mjTRN_JOINT
     a.target = name
-    inertia = mass * FINGER_LENGTH ** 2 / 3 + FINGER_ARMATURE
+    inertia = _paddle_inertia(mass)
     kp, kv = gains(inertia, FINGER_WN, 1.0)
+    grip = GRIP_TORQUE * inertia / _paddle_inertia(adult(*GRIP_BODY)["hand"].mass * HAND_SPLIT[part])
     # the set point is the activation, integrated from ctrl (a rate), so it moves at the grip's pace
     # (juggle_hand.GRIPS) instead of stepping
     a.dyntype = mujoco.mjtDyn.mjDYN_INTEGRATOR
@@ -190,7 +203,7 @@ def _paddle(spec, rig, palm, name, pos, axis, along, width, mass):
     a.biastype = mujoco.mjtBias.mjBIAS_AFFINE
     a.biasprm[1], a.biasprm[2] = -kp, -kv
     a.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
-    a.forcerange = np.array([-GRIP_TORQUE, GRIP_TORQUE])
+    a.forcerange = np.array([-grip, grip])
 
 
 def _solid(rig, body, shape, capsule=False):

@@ -155,6 +155,17 @@ def test_a_heavy_jugglers_fingers_close_at_the_same_pace_and_keep_the_showers_pa
     assert not kinds(result, "drop") and not kinds(result, "collision")
 
 
+def test_a_dwell_too_short_for_the_gentle_grip_takes_the_ball_quickly_and_keeps_it():
+    """The gentle grip needs jh.GENTLE_DWELL to close and open again; in a shorter dwell the fingers snap
+    shut (with the gentle grip this cascade rolled a ball to the cup's lip and dropped all three by 3 s)."""
+    assert 0.16 < jh.GENTLE_DWELL < min(jp.resolve(name).dwell for name in ("cascade", "fountain", "3", "4"))
+    scn = juggle.scenario(juggle.Settings(seconds=10.0, pattern="cascade", dwell=0.16, flight=0.6))
+    assert all(h.grip() is jh.GRIPS["quick"] for h in scn.controller.hands)
+    result = simulate(scn)
+    assert not kinds(result, "drop") and not kinds(result, "collision")
+    assert juggle.scenario(juggle.Settings(seconds=1.0)).controller.hands[0].grip() is jh.GRIPS["gentle"]
+
+
 def test_siteswap_441_keeps_going_with_its_passes():
     result = simulate(juggle.scenario(juggle.Settings(seconds=40.0, pattern="441")))
     assert not kinds(result, "drop") and not kinds(result, "collision")
@@ -211,9 +222,9 @@ def test_a_bake_reports_its_catches_and_warns_of_drops_and_collisions():
 
 
 def test_the_command_line_warns_when_the_juggler_drops_a_ball(tmp_path):
-    # a dwell this short is one the juggler cannot keep: the lateral carry rolls the ball to the cup's lip,
-    # and it leaves the hand off its line (its drop at 2.3 s is what is reported, not what is tested for)
-    r = run_cli("bake", "juggle", "--seconds", "3", "--dwell", "0.16", "--flight", "0.6")
+    # a cascade this low and fast is one the juggler cannot keep: its first throws strike the ball already
+    # in the air (the drop at 0.8 s is what is reported, not what is tested for)
+    r = run_cli("bake", "juggle", "--seconds", "2", "--dwell", "0.26", "--flight", "0.4")
     assert r.returncode == 0, r.stderr
     done = [line for line in r.stderr.splitlines() if line.startswith("done: juggle")]
     warned = [line for line in r.stderr.splitlines() if line.startswith("warning: ")]

@@ -84,6 +84,11 @@ class Grip:
 #:   wide open, and open 30 ms before the release (the notes: +-30 ms).
 GRIPS = {"gentle": Grip(70.0, 118.0, 350.0, 0.06), "quick": Grip(45.0, 125.0, 1e4, 0.03)}
 GRAB_RATE = 1e4       # deg/s: a grab (Hand._rest) closes at once, as fast as the servo swings the finger
+#: s: the shortest dwell a gentle grip fits: its fingers close (48 degrees at 350 deg/s, 0.14 s) and start to open
+#: its lead before the release. In a shorter dwell the grip is quick: the cascade at a dwell of 0.16 s (flights
+#: 0.5-1.0 s) dropped every ball within 3 s with the gentle grip, the ball rolling to the cup's lip in the carry
+#: across, and keeps them with the quick one
+GENTLE_DWELL = (GRIPS["gentle"].closed - GRIPS["gentle"].open) / GRIPS["gentle"].rate + GRIPS["gentle"].lead
 #: s before the release a gentle grip starts to open for a throw of HIGH_THROW or more (Hand._open_lead): its
 #: fingers take ~0.14 s to open at 350 deg/s. Measured, 40 s at eight juggler heights (1.65-1.85 m), every
 #: ball kept at: 645 8 (4 at the grip's 0.06 s lead), 264 8 (5), 4633 6 (4), 7333 8 (7); at 0.08-0.10 s,
@@ -155,12 +160,13 @@ class Hand:
 
     def grip(self):
         """How the fingers take the coming ball: gently in a pattern whose hands meet its fall in full (no
-        passes: juggle_patterns.match), else quickly (GRIPS). A fall past juggle_patterns.MATCH_TOP is
-        met at that speed, and still gently (522 and 552 keep every ball with either grip, 40 s at eight
-        juggler heights)."""
+        passes: juggle_patterns.match) and whose dwell fits the gentle grip (GENTLE_DWELL), else quickly
+        (GRIPS). A fall past juggle_patterns.MATCH_TOP is met at that speed, and still gently (522 and 552
+        keep every ball with either grip, 40 s at eight juggler heights)."""
         slot = self.program.slot(self.k)
-        full = jp.match(self.program.patterns[slot.pattern], slot.arrives) >= 1.0
-        return GRIPS["gentle" if full else "quick"]
+        p = self.program.patterns[slot.pattern]
+        gentle = jp.match(p, slot.arrives) >= 1.0 and p.dwell >= GENTLE_DWELL
+        return GRIPS["gentle" if gentle else "quick"]
 
     def _open_lead(self):
         """How long before the release finger and thumb start to open: the grip's lead, or HIGH_LEAD for a

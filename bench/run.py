@@ -62,7 +62,8 @@ def task_ratio(task, seconds, **options):
     steps = int(round(seconds / raw_model.opt.timestep))
 
     def controlled():
-        scn = module.scenario(settings)   # built outside the clock: the model compile is not the controller's
+        scn = module.scenario(settings)   # built outside the clock: the model compile (and the juggler's
+        # rehearsal of its tempo, juggle_rehearsal) is not the controller's per-step cost
         t0 = time.perf_counter()
         sim.Runner(scn, 200.0).run()
         return time.perf_counter() - t0

@@ -166,6 +166,36 @@ def test_a_dwell_too_short_for_the_gentle_grip_takes_the_ball_quickly_and_keeps_
     assert juggle.scenario(juggle.Settings(seconds=1.0)).controller.hands[0].grip() is jh.GRIPS["gentle"]
 
 
+def test_a_pattern_left_at_its_own_timing_juggles_at_the_first_tempo_its_rehearsal_kept():
+    """744 drops its balls within 4 s at its default tempo (beat and dwell 0.26 s), and keeps them 20 ms
+    faster: the rehearsal finds that, and the bake juggles there."""
+    scn = juggle.scenario(juggle.Settings(seconds=20.0, pattern="744"))
+    tried = scn.extra_meta["rehearsal"]
+    assert tried[0]["beat"] == pytest.approx(0.26) and tried[0]["first_miss"] is not None
+    assert tried[-1]["first_miss"] is None and len(tried) >= 2
+    chosen = scn.controller.program.patterns[0]
+    assert (chosen.beat, chosen.dwell) == (pytest.approx(tried[-1]["beat"]), pytest.approx(tried[-1]["dwell"]))
+    result = simulate(scn)
+    assert not kinds(result, "drop") and not kinds(result, "collision")
+    assert result.meta["pattern_timing"][0]["beat"] == pytest.approx(chosen.beat)
+
+
+def test_only_a_default_timing_is_rehearsed_and_one_that_keeps_its_balls_stays():
+    from active_motion.controllers.tasks import juggle_rehearsal as rehearsal
+
+    own = juggle.scenario(juggle.Settings(seconds=12.0, pattern="cascade"))
+    assert own.extra_meta["rehearsal"] == [{"beat": 0.26, "dwell": 0.26, "first_miss": None}]
+    assert own.controller.program.patterns[0].beat == jp.resolve("cascade").beat
+    users = juggle.scenario(juggle.Settings(seconds=12.0, pattern="744", dwell=0.26, flight=1.04))
+    assert users.extra_meta["rehearsal"] == []
+    assert juggle.scenario(juggle.Settings(seconds=12.0, schedule="cascade:6,shower:6")).extra_meta["rehearsal"] == []
+    for name in ("cascade", "shower", "7531", "441"):
+        options = rehearsal.tempos(jp.resolve(name))
+        assert options[0] == jp.resolve(name)
+        for q in options:
+            jp.check_timing(q, "--pattern")
+
+
 def test_siteswap_441_keeps_going_with_its_passes():
     result = simulate(juggle.scenario(juggle.Settings(seconds=40.0, pattern="441")))
     assert not kinds(result, "drop") and not kinds(result, "collision")

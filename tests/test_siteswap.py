@@ -142,7 +142,7 @@ def test_a_default_timing_keeps_sevens_under_the_highest_flight(text):
 def test_a_timing_nobody_asked_for_is_refused_naming_the_pattern_not_a_flight():
     # a default timing the search could not fit: the user gave no --flight, so the error names --pattern
     with pytest.raises(InputError) as e:
-        jp._check_timing(jp.Pattern("771", (7, 7, 1), 0.3, 0.1), "--pattern")
+        jp.check_timing(jp.Pattern("771", (7, 7, 1), 0.3, 0.1), "--pattern")
     assert e.value.option == "--pattern" and e.value.value == "771" and "7s fly" in e.value.allowed
 
 

@@ -1,6 +1,6 @@
 """Juggling (the paper's figures 8 and 9): cascade, shower, fountain, any vanilla siteswap, transitions."""
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
@@ -11,6 +11,7 @@ from ..sim import Scenario
 from . import juggle_ik as ik
 from . import juggle_model
 from . import juggle_patterns as jp
+from . import juggle_rehearsal as rehearsal
 from .common import check_range, check_seconds
 from .juggle_control import AVOID_SHIFTS, CLEAR, JuggleController
 from .juggle_events import outcome  # noqa: F401 (the task's summary of a finished run, tasks.outcome)
@@ -92,8 +93,22 @@ def parse_schedule(text, dwell=None, flight=None):
 
 
 def scenario(settings):
+    """The juggle `settings` ask for. A single pattern left at its default timing is rehearsed first
+    (juggle_rehearsal): the juggler takes the first tempo near it that keeps every ball."""
     s = settings.resolved()
-    plan = parse_schedule(s.schedule, s.dwell, s.flight) if s.schedule else [(jp.resolve(s.pattern, s.dwell, s.flight), s.seconds)]
+    if s.schedule:
+        return _build(s, parse_schedule(s.schedule, s.dwell, s.flight))
+    pattern = jp.resolve(s.pattern, s.dwell, s.flight)
+    if s.dwell is not None or s.flight is not None:
+        return _build(s, [(pattern, s.seconds)])
+    pattern, tried = rehearsal.choose(lambda p, seconds: _build(replace(s, seconds=seconds), [(p, seconds)]),
+                                      pattern, s.seconds)
+    return _build(s, [(pattern, s.seconds)], tried)
+
+
+def _build(s, plan, rehearsed=()):
+    """The scenario of resolved settings `s` juggling `plan` ([(Pattern, seconds)]), with the tempos
+    `rehearsed` before it (juggle_rehearsal.choose) in its meta."""
     patterns, index = _unique([jp.sized(p, s.height) for p, _ in plan])
     n_balls = patterns[0].balls
     spec, rig, geo = juggle_model.build(bodies.adult(s.height, s.mass), n_balls)
@@ -108,7 +123,8 @@ def scenario(settings):
               "flight": s.flight, "height": s.height, "mass": s.mass, "variation": s.variation}
     meta = {"patterns": [p.name for p in patterns],
             "pattern_timing": [{"name": p.name, "siteswap": "".join(map(str, p.values)), "beat": p.beat,
-                                "dwell": p.dwell, "flight": p.flight} for p in patterns]}
+                                "dwell": p.dwell, "flight": p.flight} for p in patterns],
+            "rehearsal": list(rehearsed)}
     return Scenario("juggle", params, spec, model, data, ctrl, CONTROL_DT, s.seconds, s.seed, rig, extra_meta=meta)
 
 

@@ -228,7 +228,7 @@ def resolve(text, dwell=None, flight=None, option="--pattern"):
     pattern = Pattern(name, tuple(values), beat, d)
     if dwell is None and flight is None:
         pattern = _slowed(pattern)
-    _check_timing(pattern, "--dwell" if dwell is not None else "--flight" if flight is not None else option)
+    check_timing(pattern, "--dwell" if dwell is not None else "--flight" if flight is not None else option)
     return pattern
 
 
@@ -257,7 +257,7 @@ def _in_range(option, value, bounds, what):
     return float(value)
 
 
-def _check_timing(p, option):
+def check_timing(p, option):
     """Refuse a timing the hands cannot keep, naming `option`: --dwell, --flight or, for a default timing
     that no beat fits, the pattern's own option."""
     value = p.dwell if option == "--dwell" else round(p.flight, 4) if option == "--flight" else p.name

@@ -1,0 +1,64 @@
+"""Rehearsal: a juggler left to pick its own tempo tries it before the bake.
+
+The paper's juggler juggles at the timing it is given. Here, where the user gives neither a dwell nor a
+flight, the pattern's default timing (juggle_patterns.resolve) is where the juggler starts, not a promise:
+it juggles the first REHEARSAL seconds at it and, if a ball drops or two meet in the air, at each of
+TEMPOS in turn (the beat and the dwell moved together, so the empty hand's time moves by the same), and
+the bake juggles the first tempo that kept every ball, else the one that kept them longest. A rehearsal is
+the bake's own deterministic simulation, so the same inputs and seed choose the same tempo.
+
+Measured on every siteswap of up to four throws (383, 30 s, 1.75 m): 188 keep every ball at the default
+tempo, 230 with the rehearsal (744, 753 and 447 among the 42 more; of those with a 7, 42 of 163 instead of 21),
+and none that kept them before stops. Each tempo tried alone, 20 ms faster gained 28, 20 ms slower 8 and 40 ms
+faster 30, overlapping. The named patterns, and every pattern that keeps its balls at its default tempo
+through the rehearsal, juggle exactly as before.
+"""
+from dataclasses import replace
+
+from ..errors import InputError, SimulationError
+from ..sim import Runner
+from . import juggle_patterns as jp
+
+REHEARSAL = 10.0             # s juggled at each tempo tried (of the failures, 9 in 10 show within 5 s)
+TEMPOS = (0.0, -0.02, 0.02, -0.04)   # s added to the default beat and dwell, in the order tried
+RATE = 10.0                  # Hz: a rehearsal's trace is not kept (and the motion does not depend on its rate)
+MISSES = ("drop", "collision")
+
+
+def tempos(p):
+    """Pattern p at each of TEMPOS that Shannon's theorem and the hands' time allow (p itself first)."""
+    out = []
+    for step in TEMPOS:
+        q = replace(p, beat=round(p.beat + step, 4), dwell=round(p.dwell + step, 4)) if step else p
+        try:
+            jp.check_timing(q, "--pattern")
+        except InputError:
+            continue
+        out.append(q)
+    return out
+
+
+def choose(build, pattern, seconds):
+    """(pattern, tried): the tempo to juggle `pattern` at, and what each tempo tried did.
+
+    `build(p, seconds)` makes the Scenario of pattern p for that many seconds. `tried` lists, per tempo, its
+    beat, dwell and the time of its first drop or collision (None: it kept every ball)."""
+    tried, best, best_miss = [], pattern, -1.0
+    for q in tempos(pattern):
+        miss = _first_miss(build(q, min(seconds, REHEARSAL)))
+        tried.append({"beat": q.beat, "dwell": q.dwell, "first_miss": miss})
+        if miss is None:
+            return q, tried
+        if miss > best_miss:
+            best, best_miss = q, miss
+    return best, tried
+
+
+def _first_miss(scn):
+    """When the rehearsal of `scn` first dropped a ball or had two meet, or failed outright; None if never."""
+    try:
+        Runner(scn, RATE).run()
+    except SimulationError:
+        return float(scn.data.time)
+    misses = [e["t"] for e in scn.controller.events if e["kind"] in MISSES]
+    return min(misses) if misses else None

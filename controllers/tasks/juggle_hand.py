@@ -85,9 +85,9 @@ class Grip:
 GRIPS = {"gentle": Grip(70.0, 118.0, 350.0, 0.06), "quick": Grip(45.0, 125.0, 1e4, 0.03)}
 GRAB_RATE = 1e4       # deg/s: a grab (Hand._rest) closes at once, as fast as the servo swings the finger
 #: s: the shortest dwell a gentle grip fits: its fingers close (48 degrees at 350 deg/s, 0.14 s) and start to open
-#: its lead before the release. In a shorter dwell the grip is quick: the cascade at a dwell of 0.16 s (flights
-#: 0.5-1.0 s) dropped every ball within 3 s with the gentle grip, the ball rolling to the cup's lip in the carry
-#: across, and keeps them with the quick one
+#: its lead before the release. In a shorter dwell the grip is quick: the cascade at a dwell of 0.16 s dropped
+#: balls at every flight of 0.4-1.1 s with the gentle grip, the ball rolling to the cup's lip in the carry
+#: across, and keeps them with the quick one at 0.5-1.2 s (30 s each)
 GENTLE_DWELL = (GRIPS["gentle"].closed - GRIPS["gentle"].open) / GRIPS["gentle"].rate + GRIPS["gentle"].lead
 #: s before the release a gentle grip starts to open for a throw of HIGH_THROW or more (Hand._open_lead): its
 #: fingers take ~0.14 s to open at 350 deg/s. Measured, 40 s at eight juggler heights (1.65-1.85 m), every

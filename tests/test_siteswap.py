@@ -146,6 +146,31 @@ def test_a_timing_nobody_asked_for_is_refused_naming_the_pattern_not_a_flight():
     assert e.value.option == "--pattern" and e.value.value == "771" and "7s fly" in e.value.allowed
 
 
+@pytest.mark.parametrize("text", ["711", "6411", "66111"])
+@pytest.mark.parametrize("timing", [{}, {"dwell": 0.1, "flight": 0.9}])
+def test_back_to_back_passes_no_timing_fits_are_refused_saying_so(text, timing):
+    # a 1 passed straight back needs a beat of MIN_PASS + MIN_DWELL, where the highest throw flies too long:
+    # the error says no timing fits, instead of sending the user after a longer flight or a shorter dwell
+    with pytest.raises(InputError) as e:
+        jp.resolve(text, **timing)
+    assert e.value.option == "--pattern" and e.value.value == text
+    assert "no beat and dwell fit" in e.value.allowed and "longer flight" not in e.value.allowed
+    top, least = max(map(int, text)), jp.MIN_PASS + jp.MIN_DWELL
+    assert f"{top * least - jp.MIN_DWELL:.2f} s" in e.value.allowed
+    for beat in (0.2, least, 0.5):   # and indeed none does, at any dwell from the shortest
+        for dwell in (jp.MIN_DWELL, 0.12, 0.2):
+            with pytest.raises(InputError):
+                jp.check_timing(jp.Pattern(text, tuple(map(int, text)), beat, dwell), "--pattern")
+
+
+def test_back_to_back_passes_with_low_throws_keep_a_timing_of_your_own():
+    # 5511 fits at the shortest dwell, which no default timing takes (SLOW_DWELL): a user's timing is checked
+    assert jp.resolve("5511", dwell=0.08, flight=0.91).dwell == 0.08
+    with pytest.raises(InputError) as e:
+        jp.resolve("5511")
+    assert "no beat and dwell fit" not in e.value.allowed
+
+
 def test_a_first_six_with_no_lower_start_is_thrown_from_a_catch():
     """036 has no start whose two first throws are 5 or lower: the 6's ball starts in the air, its hand
     empty, and beat 0 waits until the hand has had time to meet it (juggle_program.AIR_HIGHEST)."""

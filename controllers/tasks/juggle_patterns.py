@@ -37,6 +37,11 @@ DEFAULT_TIMING = (0.26, 0.26)
 TIMING_BY_HIGHEST = {3: TIMING["cascade"], 4: TIMING["fountain"]}
 PASS_TIMING = (0.22, 0.18)   # a siteswap with 1s: the shower's, so the hop fits between the beats
 SLOW_STEPS = 15       # the default beat may grow by up to 0.15 s to fit a siteswap (juggle_patterns._slowed)
+#: s: the shortest dwell a default timing takes (a timing of the user's own may go down to MIN_DWELL). 5511 fits
+#: only at 0.08 s, where its 5s fly 1.57 s and the hand has 0.08 s to turn a 7.7 m/s fall into as fast a throw:
+#: it dropped all three balls, the first at 2.1 s (40 s, 1.75 m). No other siteswap of up to five throws needs a dwell
+#: under 0.15 s, so the 0.09 here is where the search stopped before (0.18 - 0.10 rounding under 0.08)
+SLOW_DWELL = 0.09
 MIN_PASS = 0.25       # s: the shortest 1-throw: a 7 cm hop that lifts clear of the cup's lips
 MIN_DWELL = 0.08      # s: the hand needs this long to stop a ball and throw it again
 MIN_VACANT = 0.12     # s: the empty hand needs the 0.05 s follow and a short meet
@@ -216,6 +221,7 @@ def resolve(text, dwell=None, flight=None, option="--pattern"):
     """The Pattern for `text` (a name or a siteswap) with the user's dwell and flight, checked."""
     name = str(text).strip().lower()
     values = siteswap.parse(NAMED.get(name, name), option)
+    _check_some_timing(name, values, option)
     # a named pattern's siteswap written out (4440) juggles on the name's timing
     same = next((n for n, v in NAMED.items() if tuple(siteswap.parse(v)) == tuple(values)), name)
     beat, d = TIMING.get(same, PASS_TIMING if 1 in values else TIMING_BY_HIGHEST.get(max(values), DEFAULT_TIMING))
@@ -237,13 +243,33 @@ def _slowed(p):
     between its throws and catches (a 1 thrown early squeezes its hand's next catch, as in 441) and the
     highest throw stays under MAX_FLIGHT; where no beat does at the default dwell, shorter dwells are tried
     (7531: the 1 needs a long beat, the 7 a short one)."""
-    dwells = [p.dwell] + [round(p.dwell - 0.01 * i, 4) for i in range(1, 100) if p.dwell - 0.01 * i >= MIN_DWELL]
+    shorter = (round(p.dwell - 0.01 * i, 4) for i in range(1, 100))
+    dwells = [p.dwell] + [d for d in shorter if d >= SLOW_DWELL]
     for dwell in dwells:
         for extra in range(SLOW_STEPS + 1):
             q = Pattern(p.name, p.values, round(p.beat + 0.01 * extra, 4), dwell)
             if _keepable(q):
                 return q
     return p
+
+
+def _check_some_timing(name, values, option):
+    """Refuse, saying why, a valid siteswap that no beat and dwell fit, so the user is not sent after one.
+
+    A 1 caught and passed straight back (711) leaves the hand no early throw to make room: each pass flies
+    b - D, so back-to-back 1s need a beat of at least MIN_PASS + MIN_DWELL. The highest throw flies
+    max(values) b - D, least at that beat and the shortest dwell (a longer dwell needs a longer beat still), and
+    where even that is past MAX_FLIGHT no timing fits."""
+    n = len(values)
+    if not any(values[i] == 1 and values[(i + 1) % n] == 1 for i in range(n)):
+        return
+    least, top = MIN_PASS + MIN_DWELL, max(values)
+    if top * least - MIN_DWELL > MAX_FLIGHT:
+        raise InputError(option, name, f"no beat and dwell fit this siteswap: its back-to-back 1s (each flying at "
+                                       f"least {MIN_PASS} s, each held at least {MIN_DWELL} s) need a beat of at "
+                                       f"least {least:.2f} s, where its {top}s would fly {top * least - MIN_DWELL:.2f} "
+                                       f"s, over the {MAX_FLIGHT} s the juggler throws; a siteswap whose 1s "
+                                       "are apart fits (51, 531)")
 
 
 def _keepable(q):

@@ -113,23 +113,24 @@ def _need_bpy(option):
                                         "Blender: blender -b -c active_motion ...)") from None
 
 
-def _progress(fraction):
-    pct = int(fraction * 100)
-    if pct != getattr(_progress, "last", None):
-        _progress.last = pct
-        print(f"simulating: {pct}%", file=sys.stderr, flush=True)
+def _progress(fraction, stage="simulating"):
+    """A line on stderr per percent of the stage now running: "simulating: N%", and before it, for a
+    juggler rehearsing its tempo, "rehearsing tempo K of M: N%"."""
+    line = f"{stage}: {int(fraction * 100)}%"
+    if line != getattr(_progress, "last", None):
+        _progress.last = line
+        print(line, file=sys.stderr, flush=True)
 
 
 def bake(args):
-    from ..controllers.sim import Runner
     from ..controllers.trace import trace_arrays, write_npz
 
     module = tasks.load(args.task)
     settings = settings_from(args, module).resolved()
     check_outputs(args)
-    scenario = module.scenario(settings)
-    frame_times = frame_times_for(scenario.seconds, args.fps) if args.out else ()
-    result = Runner(scenario, args.trace_rate, frame_times).run(_progress)
+    frame_times = frame_times_for(settings.seconds, args.fps) if args.out else ()
+    result = tasks.runner(module, settings, args.trace_rate, frame_times).run(_progress)
+    scenario = result.scenario
     if args.out:
         from . import bake as blender_bake
 

@@ -33,7 +33,7 @@ def in_process_ok():
 
 
 class SubprocessRunner:
-    """The Runner's interface (advance, done, fraction, result) over a child process."""
+    """The Runner's interface (advance, done, fraction, stage, result) over a child process."""
 
     def __init__(self, task, settings, trace_rate, frame_times, seconds):
         self.task, self.seconds = task, seconds
@@ -49,13 +49,19 @@ class SubprocessRunner:
         self.proc.stdin.write(json.dumps(request))
         self.proc.stdin.close()
         self.fraction, self.errors = 0.0, []
+        self.stage, self.stage_fraction = "simulating", 0.0   # the child's progress lines say (Staged)
         self._reader = threading.Thread(target=self._read, daemon=True)
         self._reader.start()
 
     def _read(self):
         for line in self.proc.stderr:
-            if line.startswith("simulating:"):
-                self.fraction = float(line.split(":")[1].strip(" %\n")) / 100.0
+            stage, colon, pct = line.strip().partition(": ")
+            if colon and (stage == "simulating" or stage.startswith("rehearsing tempo ")):
+                self.stage, fraction = stage, float(pct.rstrip("%")) / 100.0
+                if stage == "simulating":
+                    self.fraction = fraction
+                else:
+                    self.stage_fraction = fraction
             elif line.strip():
                 self.errors.append(line.strip())
 

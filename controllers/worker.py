@@ -6,7 +6,8 @@ Blender side starts this worker with Blender's own Python and the extension's si
     python -c "import <package>.controllers.worker as w; w.main()" < request.json
 
 The request is JSON: {"task", "settings", "trace_rate", "frame_times", "out"}. Progress goes to stderr
-as "simulating: N%" lines; the exit status is the command line's (0, 2 bad input, 3 simulation failed).
+as "simulating: N%" lines (after "rehearsing tempo K of M: N%" ones for a juggler choosing its tempo); the
+exit status is the command line's (0, 2 bad input, 3 simulation failed).
 """
 import dataclasses
 import json
@@ -34,12 +35,11 @@ def rig_from_json(text):
 def run(request, progress=None):
     """Simulate `request` and write its .npz; the same run as in-process, so the same bytes."""
     from . import tasks
-    from .sim import Runner
     from .trace import trace_arrays, write_npz
 
     module = tasks.load(request["task"])
     settings = module.Settings(**request["settings"]).resolved()
-    result = Runner(module.scenario(settings), request["trace_rate"], request["frame_times"]).run(progress)
+    result = tasks.runner(module, settings, request["trace_rate"], request["frame_times"]).run(progress)
     arrays = {f"trace/{k}": v for k, v in trace_arrays(result).items()}
     arrays.update({"frames/xpos": result.frames.xpos[: result.frames.count],
                    "frames/xquat": result.frames.xquat[: result.frames.count],
@@ -51,8 +51,8 @@ def run(request, progress=None):
 
 
 def main():
-    def progress(fraction):
-        print(f"simulating: {int(fraction * 100)}%", file=sys.stderr, flush=True)
+    def progress(fraction, stage="simulating"):
+        print(f"{stage}: {int(fraction * 100)}%", file=sys.stderr, flush=True)
 
     try:
         run(json.load(sys.stdin), progress)

@@ -24,12 +24,10 @@ class SimulateTask:
         frames = frame_times_for(settings.seconds, settings.fps)
         if not remote.in_process_ok():
             return remote.SubprocessRunner(self.task, fields, settings.trace_rate, frames, settings.seconds)
-        from ..controllers.sim import Runner
-        from ..controllers.tasks import load
+        from ..controllers.tasks import load, runner
 
         module = load(self.task)
-        scenario = module.scenario(module.Settings(**fields).resolved())
-        return Runner(scenario, settings.trace_rate, frames)
+        return runner(module, module.Settings(**fields).resolved(), settings.trace_rate, frames)
 
     def _start(self, context):
         from ..controllers.errors import InputError
@@ -135,8 +133,15 @@ class SimulateTask:
     def _status(self, context, fraction):
         context.window_manager.progress_update(int(fraction * 100))
         if context.workspace is not None:
-            context.workspace.status_text_set(
-                f"Simulating {self.task}: {fraction * 100:.0f}% (Esc to cancel)")
+            context.workspace.status_text_set(f"{self._stage()}: {fraction * 100:.0f}% (Esc to cancel)")
+
+    def _stage(self):
+        """What the status bar says runs: "Simulating juggle", or before it "Juggle: rehearsing tempo 1 of
+        4, 40%" while the juggler tries its tempo (staged.Staged)."""
+        stage = getattr(self.runner, "stage", "simulating")
+        if stage == "simulating":
+            return f"Simulating {self.task}"
+        return f"{self.task.capitalize()}: {stage}, {self.runner.stage_fraction * 100:.0f}%; then simulating"
 
     def _cleanup(self, context):
         wm = context.window_manager

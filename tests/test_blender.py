@@ -193,6 +193,29 @@ def test_render_refuses_a_frame_outside_the_scene(baked, tmp_path):
     assert not os.listdir(tmp_path)
 
 
+def test_the_status_bar_and_the_child_process_say_when_the_juggler_rehearses():
+    from types import SimpleNamespace
+
+    from active_motion.addon import remote
+    from active_motion.operators.simulate import SimulateTask
+
+    rehearsing = SimpleNamespace(stage="rehearsing tempo 2 of 4", stage_fraction=0.4)
+    text = SimulateTask._stage(SimpleNamespace(task="juggle", runner=rehearsing))
+    assert text == "Juggle: rehearsing tempo 2 of 4, 40%; then simulating"
+    plain = SimpleNamespace(task="swing", runner=SimpleNamespace(stage="simulating"))
+    assert SimulateTask._stage(plain) == "Simulating swing"
+    # the child's stderr, as controllers.worker prints it, read back by the fallback's runner
+    child = remote.SubprocessRunner.__new__(remote.SubprocessRunner)
+    child.fraction, child.errors, child.stage, child.stage_fraction = 0.0, [], "simulating", 0.0
+    child.proc = SimpleNamespace(stderr=iter(["rehearsing tempo 1 of 4: 35%\n"]))
+    child._read()
+    assert (child.stage, child.stage_fraction) == ("rehearsing tempo 1 of 4", 0.35)
+    assert (child.fraction, child.errors) == (0.0, [])
+    child.proc = SimpleNamespace(stderr=iter(["simulating: 12%\n", "error: --pattern: got '711'\n"]))
+    child._read()
+    assert (child.stage, child.fraction, child.errors) == ("simulating", 0.12, ["error: --pattern: got '711'"])
+
+
 def test_the_subprocess_fallback_bakes_the_same_motion(registered, monkeypatch):
     """Blender on Windows may fail `import mujoco`: then the simulation runs in a child Python."""
     s = registered.active_motion.swing

@@ -196,6 +196,41 @@ def test_only_a_default_timing_is_rehearsed_and_one_that_keeps_its_balls_stays()
             jp.check_timing(q, "--pattern")
 
 
+def test_a_rehearsal_runs_in_steps_with_its_progress_and_picks_the_same_tempo():
+    """The operator and the command line run the rehearsal in steps (staged.Staged), so the status bar and
+    stderr show it and Esc stops it: its stages come before the bake's own run, which reports no progress
+    meanwhile, and the bake is the one juggle.scenario makes in one go, bit for bit."""
+    from active_motion.controllers import tasks
+    from active_motion.controllers.staged import Staged
+
+    s = juggle.Settings(seconds=5.0, pattern="744").resolved()   # its default tempo drops a ball at 3.2 s
+    whole = simulate(juggle.scenario(s))
+    staged = tasks.runner(juggle, s, 200.0)
+    assert isinstance(staged, Staged)
+    seen = []
+    while not staged.done:
+        staged.advance(50)
+        seen.append((staged.stage, staged.fraction))
+    stages = list(dict.fromkeys(stage for stage, _ in seen))
+    assert stages == ["rehearsing tempo 1 of 3", "rehearsing tempo 2 of 3", "simulating"]
+    assert all(f == 0.0 for stage, f in seen if stage != "simulating")
+    steps = staged.result()
+    assert steps.meta["rehearsal"] == whole.meta["rehearsal"] and len(whole.meta["rehearsal"]) == 2
+    a, b = whole.trace.arrays(), steps.trace.arrays()
+    assert all(np.array_equal(a[k], b[k]) for k in a) and steps.events == whole.events
+    users = tasks.runner(juggle, juggle.Settings(seconds=1.0, pattern="744", dwell=0.26, flight=1.04).resolved())
+    assert users.stage == "simulating"
+
+
+def test_the_command_line_shows_the_rehearsal_before_the_simulation(tmp_path):
+    r = run_cli("bake", "juggle", "--seconds", "1", "--trace", tmp_path / "t.npz")
+    assert r.returncode == 0, r.stderr
+    lines = r.stderr.splitlines()
+    rehearsing = [k for k, line in enumerate(lines) if line.startswith("rehearsing tempo 1 of 4: ")]
+    simulating = [k for k, line in enumerate(lines) if line.startswith("simulating: ")]
+    assert rehearsing and simulating and max(rehearsing) < min(simulating)
+
+
 def test_siteswap_441_keeps_going_with_its_passes():
     result = simulate(juggle.scenario(juggle.Settings(seconds=40.0, pattern="441")))
     assert not kinds(result, "drop") and not kinds(result, "collision")

@@ -26,6 +26,19 @@ def outcome(task, events):
     return own(events) if own else ("", [])
 
 
+def runner(module, settings, trace_rate=200.0, frame_times=()):
+    """The run of resolved `settings` for the task `module`: a Runner, or for a task that simulates before
+    it knows its scenario (`scenario_steps`: the juggler's rehearsal) a staged.Staged, which makes those
+    runs in steps too, so progress and Esc cover them."""
+    from ..sim import Runner
+    from ..staged import Staged
+
+    steps = getattr(module, "scenario_steps", None)
+    if steps is None:
+        return Runner(module.scenario(settings), trace_rate, frame_times)
+    return Staged(steps(settings), trace_rate, frame_times)
+
+
 def available():
     import importlib.util
 

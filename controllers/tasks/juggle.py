@@ -8,6 +8,7 @@ import numpy as np
 from .. import bodies
 from ..errors import InputError
 from ..sim import Scenario
+from ..staged import drive
 from . import juggle_ik as ik
 from . import juggle_model
 from . import juggle_patterns as jp
@@ -95,20 +96,25 @@ def parse_schedule(text, dwell=None, flight=None):
 def scenario(settings):
     """The juggle `settings` ask for. A single pattern left at its default timing is rehearsed first
     (juggle_rehearsal): the juggler takes the first tempo near it that keeps every ball."""
+    return drive(scenario_steps(settings))
+
+
+def scenario_steps(settings):
+    """scenario, as a generator (staged): yields the rehearsal's trials, returns the Scenario."""
     s = settings.resolved()
     if s.schedule:
         return _build(s, parse_schedule(s.schedule, s.dwell, s.flight))
     pattern = jp.resolve(s.pattern, s.dwell, s.flight)
     if s.dwell is not None or s.flight is not None:
         return _build(s, [(pattern, s.seconds)])
-    pattern, tried = rehearsal.choose(lambda p, seconds: _build(replace(s, seconds=seconds), [(p, seconds)]),
-                                      pattern, s.seconds)
+    pattern, tried = yield from rehearsal.rehearse(
+        lambda p, seconds: _build(replace(s, seconds=seconds), [(p, seconds)]), pattern, s.seconds)
     return _build(s, [(pattern, s.seconds)], tried)
 
 
 def _build(s, plan, rehearsed=()):
     """The scenario of resolved settings `s` juggling `plan` ([(Pattern, seconds)]), with the tempos
-    `rehearsed` before it (juggle_rehearsal.choose) in its meta."""
+    `rehearsed` before it (juggle_rehearsal.rehearse) in its meta."""
     patterns, index = _unique([jp.sized(p, s.height) for p, _ in plan])
     n_balls = patterns[0].balls
     spec, rig, geo = juggle_model.build(bodies.adult(s.height, s.mass), n_balls)

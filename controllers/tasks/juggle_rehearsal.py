@@ -5,7 +5,9 @@ flight, the pattern's default timing (juggle_patterns.resolve) is where the jugg
 it juggles the first REHEARSAL seconds at it and, if a ball drops or two meet in the air, at each of
 TEMPOS in turn (the beat and the dwell moved together, so the empty hand's time moves by the same), and
 the bake juggles the first tempo that kept every ball, else the one that kept them longest. A rehearsal is
-the bake's own deterministic simulation, so the same inputs and seed choose the same tempo.
+the bake's own deterministic simulation, so the same inputs and seed choose the same tempo. The trials
+are runs in their own right (Trial, yielded by `rehearse`): the operator and the command line make them in
+steps (staged.Staged), so the status bar and stderr show them and Esc stops them like the bake.
 
 Measured on every siteswap of up to four throws (383, 30 s, 1.75 m): 188 keep every ball at the default
 tempo, 230 with the rehearsal (744, 753 and 447 among the 42 more; of those with a 7, 42 of 163 instead of 21),
@@ -38,14 +40,18 @@ def tempos(p):
     return out
 
 
-def choose(build, pattern, seconds):
-    """(pattern, tried): the tempo to juggle `pattern` at, and what each tempo tried did.
+def rehearse(build, pattern, seconds):
+    """Generator: yields each tempo's Trial for the caller to run to its end (staged.drive, staged.Staged),
+    and returns (pattern, tried): the tempo to juggle `pattern` at, and what each tempo tried did.
 
     `build(p, seconds)` makes the Scenario of pattern p for that many seconds. `tried` lists, per tempo, its
     beat, dwell and the time of its first drop or collision (None: it kept every ball)."""
     tried, best, best_miss = [], pattern, -1.0
-    for q in tempos(pattern):
-        miss = _first_miss(build(q, min(seconds, REHEARSAL)))
+    options = tempos(pattern)
+    for k, q in enumerate(options):
+        trial = Trial(build(q, min(seconds, REHEARSAL)), f"rehearsing tempo {k + 1} of {len(options)}")
+        yield trial
+        miss = trial.first_miss()
         tried.append({"beat": q.beat, "dwell": q.dwell, "first_miss": miss})
         if miss is None:
             return q, tried
@@ -54,11 +60,39 @@ def choose(build, pattern, seconds):
     return best, tried
 
 
-def _first_miss(scn):
-    """When the rehearsal of `scn` first dropped a ball or had two meet, or failed outright; None if never."""
-    try:
-        Runner(scn, RATE).run()
-    except SimulationError:
-        return float(scn.data.time)
-    misses = [e["t"] for e in scn.controller.events if e["kind"] in MISSES]
-    return min(misses) if misses else None
+class Trial:
+    """One tempo rehearsed, run in steps by whoever drives the rehearsal; its trace is not kept. A failed
+    simulation ends the trial, at the time it failed, instead of the bake."""
+
+    def __init__(self, scn, label):
+        self.runner, self.label, self.failed_at, self.finished = Runner(scn, RATE), label, None, False
+
+    @property
+    def done(self):
+        return self.finished
+
+    @property
+    def fraction(self):
+        return 1.0 if self.finished else self.runner.fraction
+
+    def advance(self, events=None):
+        """Run up to `events` more events (all when None); return the fraction done."""
+        if self.finished:
+            return 1.0
+        try:
+            self.runner.advance(events)
+            if self.runner.done:
+                self.runner.result()   # the full run's last check: no non-finite state
+                self.finished = True
+        except SimulationError:
+            self.failed_at, self.finished = float(self.runner.scn.data.time), True
+        return self.fraction
+
+    def first_miss(self):
+        """When the trial first dropped a ball or had two meet, or failed outright; None if never."""
+        if not self.finished:
+            self.advance()
+        if self.failed_at is not None:
+            return self.failed_at
+        misses = [e["t"] for e in self.runner.scn.controller.events if e["kind"] in MISSES]
+        return min(misses) if misses else None

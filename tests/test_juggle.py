@@ -325,6 +325,16 @@ def test_variation_scatters_every_throw_and_the_feedback_laws_keep_the_balls(cas
     assert not np.array_equal(varied.trace.arrays()["qpos"], other.trace.arrays()["qpos"])
 
 
+def test_a_small_scatter_does_not_turn_collision_avoidance_the_other_way():
+    """423's first 4 clears the arriving 3 by neither shift; forward it passes 1.8 cm clear, back it strikes
+    it. Their predicted clearances differ by less than the paths' accuracy (juggle_control.AVOID_TIE), so a
+    3 mm scatter must not flip the choice: it did, and every tempo of the rehearsal dropped within 2 s."""
+    for variation in (0.0, 0.3, 1.0):
+        s = juggle.Settings(seconds=3.0, pattern="423", dwell=0.24, flight=0.48, variation=variation, seed=1)
+        result = simulate(juggle.scenario(s))
+        assert not kinds(result, "drop") and not kinds(result, "collision"), variation
+
+
 @pytest.mark.parametrize("settings, option", [
     (dict(pattern="432"), "--pattern"),
     (dict(schedule="cascade:5,juggle:5"), "--schedule"),

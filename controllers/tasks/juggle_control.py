@@ -34,6 +34,11 @@ CATCH_BAND = (-0.06, 0.08)
 #: but not for a throw from rest: three or four swing 423's first throw too far forward (and 4413's), unless
 #: the palm would strike a ball after a 5 or higher at two (35's first 5 rose through the 3 at its top)
 AVOID_SHIFTS = (2, -2, 3, -3)
+#: m: where no shift clears, the one taken is the first in AVOID_SHIFTS whose clearance is within this of the
+#: best (the paths' accuracy, CLEAR): closer than that the prediction cannot tell them apart. Taking the best
+#: outright let a 3 mm scatter (--variation 0.3) turn 423's first 4 back instead of forward, by 2 mm of
+#: predicted clearance, and it struck the arriving 3 (forward it passes 1.8 cm clear)
+AVOID_TIE = 0.01
 #: m between the palm's centre (its seat) and any ball in the air while the palm follows a throw: the cup's
 #: lips reach 5 cm out, a ball's surface 3.5 cm in
 HAND_CLEAR = 0.09
@@ -291,7 +296,10 @@ class JuggleController:
         if not good and rested and slot.value >= 5 and all(c[1] < 0.0 for c in scores):
             # the palm would strike a ball at two radii either way: a throw from rest may move further
             good = [k * BALL_RADIUS for k in AVOID_SHIFTS[2:] if min(clearance(k * BALL_RADIUS)) >= 0.0]
-        return good[0] if good else tries[int(np.argmax([c[0] for c in scores]))]
+        if good:
+            return good[0]
+        best = max(c[0] for c in scores)
+        return next(x for x, c in zip(tries, scores) if c[0] >= best - AVOID_TIE)
 
     def _clearance(self, release, value, t0, taus, others):
         """(ball, palm) margins: how far beyond two radii and CLEAR the new ball's flight, and beyond

@@ -137,7 +137,7 @@ def bake(args):
         blender_bake.bake_to_file(result, args.out, args.fps, args.scene)
     if args.trace:
         write_npz(args.trace, trace_arrays(result))
-    summary, warnings = tasks.outcome(args.task, result.events)
+    summary, warnings = tasks.outcome(args.task, result.events, result.meta)
     print(f"done: {args.task}, {scenario.seconds:g} s" + (f", {summary}" if summary else "")
           + (f", scene {args.out}" if args.out else "") + (f", trace {args.trace}" if args.trace else ""),
           file=sys.stderr)

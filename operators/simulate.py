@@ -52,7 +52,7 @@ class SimulateTask:
         """The bake's one-line report: what the task did, as a warning where it went wrong (dropped balls)."""
         from ..controllers.tasks import outcome
 
-        summary, warnings = outcome(self.task, result.events)
+        summary, warnings = outcome(self.task, result.events, result.meta)
         text = f"Baked {self.task}: {self.runner.scn.seconds:g} s" + (f", {summary}" if summary else "")
         if warnings:
             self.report({"WARNING"}, f"{text}; " + "; ".join(warnings))
@@ -133,15 +133,15 @@ class SimulateTask:
     def _status(self, context, fraction):
         context.window_manager.progress_update(int(fraction * 100))
         if context.workspace is not None:
-            context.workspace.status_text_set(f"{self._stage()}: {fraction * 100:.0f}% (Esc to cancel)")
+            context.workspace.status_text_set(f"{self._stage(fraction)} (Esc to cancel)")
 
-    def _stage(self):
-        """What the status bar says runs: "Simulating juggle", or before it "Juggle: rehearsing tempo 1 of
-        4, 40%" while the juggler tries its tempo (staged.Staged)."""
+    def _stage(self, fraction):
+        """What the status bar says runs: "Simulating juggle: 40%", or before it "Juggle: rehearsing tempo
+        1 of 4: 40%, then simulating" while the juggler tries its tempo (staged.Staged)."""
         stage = getattr(self.runner, "stage", "simulating")
         if stage == "simulating":
-            return f"Simulating {self.task}"
-        return f"{self.task.capitalize()}: {stage}, {self.runner.stage_fraction * 100:.0f}%; then simulating"
+            return f"Simulating {self.task}: {fraction * 100:.0f}%"
+        return f"{self.task.capitalize()}: {stage}: {self.runner.stage_fraction * 100:.0f}%, then simulating"
 
     def _cleanup(self, context):
         wm = context.window_manager

@@ -130,10 +130,16 @@ def test_simulate_juggle_bakes_and_reports_a_drop_as_a_warning(registered):
     seen = []
     op = SimpleNamespace(task="juggle", runner=SimpleNamespace(scn=SimpleNamespace(seconds=3.0)),
                          report=lambda kind, text: seen.append((kind, text)))
-    SimulateTask._report_outcome(op, SimpleNamespace(events=[{"t": 0.8, "kind": "catch", "ball": 0, "hand": 0}]))
-    SimulateTask._report_outcome(op, SimpleNamespace(events=[{"t": 2.0, "kind": "drop", "ball": 1}]))
+    catch, drop = [{"t": 0.8, "kind": "catch", "ball": 0, "hand": 0}], [{"t": 2.0, "kind": "drop", "ball": 1}]
+    moved = {"rehearsal": [{"beat": 0.26, "dwell": 0.26, "first_miss": 3.18},
+                           {"beat": 0.24, "dwell": 0.24, "first_miss": None}]}
+    SimulateTask._report_outcome(op, SimpleNamespace(events=catch, meta={"rehearsal": []}))
+    SimulateTask._report_outcome(op, SimpleNamespace(events=drop, meta={"rehearsal": []}))
+    SimulateTask._report_outcome(op, SimpleNamespace(events=catch, meta=moved))
     assert seen == [({"INFO"}, "Baked juggle: 3 s, 1 catch, no drop"),
-                    ({"WARNING"}, "Baked juggle: 3 s, 0 catches, 1 drop; 1 ball dropped, the first at 2.00 s")]
+                    ({"WARNING"}, "Baked juggle: 3 s, 0 catches, 1 drop; 1 ball dropped, the first at 2.00 s"),
+                    ({"INFO"}, "Baked juggle: 3 s, 1 catch, no drop, at a beat of 0.24 s (its own 0.26 s lost a "
+                               "ball at 3.18 s in rehearsal)")]
 
 
 def test_setting_dwell_or_flight_starts_from_the_default_patterns_own_timing(registered):
@@ -200,10 +206,10 @@ def test_the_status_bar_and_the_child_process_say_when_the_juggler_rehearses():
     from active_motion.operators.simulate import SimulateTask
 
     rehearsing = SimpleNamespace(stage="rehearsing tempo 2 of 4", stage_fraction=0.4)
-    text = SimulateTask._stage(SimpleNamespace(task="juggle", runner=rehearsing))
-    assert text == "Juggle: rehearsing tempo 2 of 4, 40%; then simulating"
+    text = SimulateTask._stage(SimpleNamespace(task="juggle", runner=rehearsing), 0.0)
+    assert text == "Juggle: rehearsing tempo 2 of 4: 40%, then simulating"
     plain = SimpleNamespace(task="swing", runner=SimpleNamespace(stage="simulating"))
-    assert SimulateTask._stage(plain) == "Simulating swing"
+    assert SimulateTask._stage(plain, 0.25) == "Simulating swing: 25%"
     # the child's stderr, as controllers.worker prints it, read back by the fallback's runner
     child = remote.SubprocessRunner.__new__(remote.SubprocessRunner)
     child.fraction, child.errors, child.stage, child.stage_fraction = 0.0, [], "simulating", 0.0

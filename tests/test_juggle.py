@@ -284,6 +284,16 @@ def test_a_bake_reports_its_catches_and_warns_of_drops_and_collisions():
     assert summary == "1 catch, 2 drops"
     assert warnings == ["2 balls dropped, the first at 2.25 s", "1 ball-ball collision in the air, the first at 1.20 s"]
     assert juggle.outcome(events[:2]) == ("1 catch, no drop", [])
+    # a tempo the rehearsal moved is said: the bake is not at the beat the pattern's own timing gives
+    own = {"beat": 0.26, "dwell": 0.26, "first_miss": None}
+    assert juggle.outcome(events[:2], {"rehearsal": [own]}) == ("1 catch, no drop", [])
+    moved = [dict(own, first_miss=3.18), {"beat": 0.24, "dwell": 0.24, "first_miss": None}]
+    summary, _ = juggle.outcome(events[:2], {"rehearsal": moved})
+    assert summary == "1 catch, no drop, at a beat of 0.24 s (its own 0.26 s lost a ball at 3.18 s in rehearsal)"
+    none = [dict(own, first_miss=1.2), {"beat": 0.24, "dwell": 0.24, "first_miss": 2.5}]
+    summary, warnings = juggle.outcome(events, {"rehearsal": none})
+    assert summary.endswith(", at a beat of 0.24 s, the tempo that kept every ball longest in rehearsal (2.50 s; "
+                            "none of the 2 tried kept them all)") and len(warnings) == 2
 
 
 def test_the_command_line_warns_when_the_juggler_drops_a_ball(tmp_path):

@@ -19,11 +19,11 @@ def load(task):
         raise
 
 
-def outcome(task, events):
-    """(summary, warnings) of a finished run from its events, for the command line's done line and the
-    operator's report: ("", []) for a task without an `outcome` of its own."""
+def outcome(task, events, meta=None):
+    """(summary, warnings) of a finished run from its events (and its meta), for the command line's done
+    line and the operator's report: ("", []) for a task without an `outcome` of its own."""
     own = getattr(load(task), "outcome", None)
-    return own(events) if own else ("", [])
+    return own(events, meta) if own else ("", [])
 
 
 def runner(module, settings, trace_rate=200.0, frame_times=()):

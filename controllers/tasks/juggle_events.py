@@ -114,10 +114,12 @@ class Recorder:
                 "sig_hand_pos": np.stack(hands, axis=1), "sig_holder": holder, "sig_pattern": pattern}
 
 
-def outcome(events):
+def outcome(events, meta=None):
     """(summary, warnings) of a juggle's events for the person who baked it: the catches, and a warning
     for dropped balls and for balls that met in the air, with the first time of each (a timing of the
-    user's own can be one the juggler cannot keep, and the bake alone would not say so)."""
+    user's own can be one the juggler cannot keep, and the bake alone would not say so). With the run's
+    `meta`, a tempo the rehearsal moved is said too (juggle_rehearsal): the bake is not at the beat the
+    pattern's own timing gives."""
     times = {kind: [e["t"] for e in events if e["kind"] == kind] for kind in ("catch", "drop", "collision")}
     drops, hits = times["drop"], times["collision"]
     summary = f"{_count(len(times['catch']), 'catch', 'catches')}, " + ("no drop" if not drops else
@@ -128,7 +130,20 @@ def outcome(events):
     if hits:
         warnings.append(f"{_count(len(hits), 'ball-ball collision', 'ball-ball collisions')} in the air, "
                         f"the first at {min(hits):.2f} s")
-    return summary, warnings
+    return summary + _rehearsed((meta or {}).get("rehearsal", [])), warnings
+
+
+def _rehearsed(tried):
+    """What the rehearsal changed, for the summary: nothing where the pattern's own tempo kept its balls."""
+    if len(tried) < 2:
+        return ""
+    own, kept = tried[0], [q for q in tried if q["first_miss"] is None]
+    lost = f"its own {own['beat']:.2f} s lost a ball at {own['first_miss']:.2f} s in rehearsal"
+    if kept:
+        return f", at a beat of {kept[0]['beat']:.2f} s ({lost})"
+    longest = max(tried, key=lambda q: q["first_miss"])
+    return (f", at a beat of {longest['beat']:.2f} s, the tempo that kept every ball longest in rehearsal "
+            f"({longest['first_miss']:.2f} s; none of the {len(tried)} tried kept them all)")
 
 
 def _count(n, one, many):

@@ -12,6 +12,8 @@ Starts Blender with the installed extension and the driver (tests/real/driver.py
              to be cancelled is long (ESC_SECONDS)
   progress   click "Simulate Swing"; mid-run screenshot; the driver reads back the status text
   esc        Esc cancels; the scene is exactly as before (objects, actions, frame range)
+  rehearsal  click "Simulate Juggle" for a siteswap rehearsed at its default tempo: the status bar shows
+             "Juggle: rehearsing tempo K of 4"; Esc leaves the scene as it was
   bake       seconds back to 40, click "Simulate Swing" again and let it run to the end: the rig is baked
   undo       one Ctrl+Z removes the whole bake; Ctrl+Shift+Z brings it back
   save-quit  save (the driver: File > Save As), quit with Ctrl+Q
@@ -36,6 +38,7 @@ from blender_ui import Blender, Failure, Screen, mean_abs_diff, stack, wait_unti
 
 TASK_SETTINGS = {"start_angle": 15.0, "seed": 3, "seconds": 40.0}  # for the bake; must survive save, reopen
 ESC_SECONDS = 240.0   # the run cancelled with Esc is long, so that Esc lands well before its end
+REHEARSED = "71"      # a siteswap whose rehearsal tries every tempo (each drops a ball): 40 s of it
 POSE_FRAMES = [1, 60, 240, 480, 961]              # evaluated bone positions compared after reopening
 
 
@@ -350,6 +353,35 @@ class Pilot:
         return (f"cancelled at {self.mid_run['operator']['fraction']:.0%} or later (last status {last}); "
                 f"after-esc.json equals before.json (objects, actions, collections, frame range, settings)")
 
+    def step_rehearsal(self):
+        """Simulate Juggle at a default tempo its rehearsal does not keep (REHEARSED): the status bar shows
+        each tempo tried before the simulation, and Esc leaves the scene as it was."""
+        values = {"mode": "PATTERN", "pattern": REHEARSED, "seconds": ESC_SECONDS}
+        got = self.blender.ask("set", task="juggle", values=values)
+        if got != values:
+            raise Failure(f"juggle settings asked {values}, the scene has {got}")
+        before = self.dump("before-rehearsal.json")
+        self.click_button("juggle")
+        seen = self.blender.wait_state(
+            "the status bar to show the juggler rehearsing",
+            lambda s: not s["simulating"] or (s["status_text"] or "").startswith("Juggle: rehearsing tempo"), 60)
+        bar = Screen.shot(os.path.join(self.shots, "rehearsal-statusbar.png"), self.status_bar_box())
+        self.screen.key("Escape", *self.viewport_point())
+        end = self.blender.wait_state("the run to stop after Esc", lambda s: not s["simulating"], 20)
+        texts = [t for _, t in self.blender.ask("status_history")["history"] if t]
+        rehearsed = [t for t in texts if t.startswith("Juggle: rehearsing tempo")]
+        if not seen["simulating"] or not rehearsed:
+            raise Failure(f"no rehearsal in the status bar while Simulate Juggle ran: {texts[-5:]}")
+        if end["status_text"] is not None:
+            raise Failure(f"the status bar still says {end['status_text']!r} after Esc")
+        diffs = compare(before, self.dump("after-rehearsal-esc.json"),
+                        ("objects", "actions", "collections", "frame_start", "frame_end", "fps", "settings"))
+        if diffs:
+            raise Failure("Esc changed the scene: " + "; ".join(diffs))
+        tempos = sorted({t.partition(",")[0] for t in rehearsed})
+        return (f"{REHEARSED}: status bar showed {tempos} (e.g. {rehearsed[-1]!r}), then Esc "
+                f"(last status {texts[-1]!r}); the scene as before; {bar}")
+
     def step_bake(self):
         self.blender.ask("set", task="swing", values={"seconds": TASK_SETTINGS["seconds"]})
         self.before_bake = self.dump("before-bake.json")
@@ -536,6 +568,7 @@ def main():
         ("settings", p.step_settings, ["start"]),
         ("progress", p.step_progress, ["sections", "settings"]),
         ("esc", p.step_esc, ["progress"]),
+        ("rehearsal", p.step_rehearsal, ["sections", "settings"]),
         ("bake", p.step_bake, ["sections", "settings"]),  # runs after a failed Esc step too
         ("undo", p.step_undo, ["bake"]),
         ("save-quit", p.step_save_quit, ["bake"]),

@@ -231,6 +231,17 @@ def test_the_command_line_shows_the_rehearsal_before_the_simulation(tmp_path):
     assert rehearsing and simulating and max(rehearsing) < min(simulating)
 
 
+@pytest.mark.parametrize("schedule", ["441:6,cascade:6", "441:6,shower:6"])
+def test_a_schedule_from_441_switches(schedule):
+    """441 passes a ball promised at its own beat: judged at the new pattern's, no transition fitted, and the
+    juggler went on with 441 with no word of it (a transition must come within 3 s of the switch)."""
+    result = simulate(juggle.scenario(juggle.Settings(schedule=schedule)))
+    switches = kinds(result, "transition")
+    assert len(switches) == 1 and 6.0 <= switches[0]["t"] <= 9.0
+    assert switches[0]["to"] == schedule.split(",")[1].split(":")[0]
+    assert not kinds(result, "drop") and not kinds(result, "collision")
+
+
 def test_siteswap_441_keeps_going_with_its_passes():
     result = simulate(juggle.scenario(juggle.Settings(seconds=40.0, pattern="441")))
     assert not kinds(result, "drop") and not kinds(result, "collision")

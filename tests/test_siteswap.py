@@ -94,6 +94,21 @@ def test_tight_passes_are_not_thrown_after_an_ordinary_throw():
             assert seq[i - 2] in (0, 1, 2)
 
 
+def test_a_pass_promised_at_the_old_patterns_beat_is_judged_by_its_timing():
+    # 441 into the cascade, caught for its 4 with the next ball caught for a pass: that 1 must be thrown (a 2
+    # would land on the ball after it), from the hand that threw a 4 two beats before. At the cascade's beat
+    # such a pass is tight, at 441's, where the program had already timed it, it is not
+    mask, promised, before = 0b1011, (4, 1, None, 4), (1, 4)
+    with pytest.raises(ValueError):
+        siteswap.transition(mask, [3], promised=promised, before=before, tight=True)
+    throws, phase = siteswap.transition(mask, [3], promised=promised, before=before, tight=True,
+                                        tight_promised=False)
+    assert throws[:2] == [4, 1]
+    for v in throws:
+        mask = siteswap.throw(mask, v)
+    assert mask == siteswap.state([3], phase)
+
+
 def test_a_named_pattern_written_as_its_siteswap_keeps_the_names_timing():
     for name, values in jp.NAMED.items():
         named, written = jp.resolve(name), jp.resolve(values)

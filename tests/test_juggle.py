@@ -231,10 +231,12 @@ def test_the_command_line_shows_the_rehearsal_before_the_simulation(tmp_path):
     assert rehearsing and simulating and max(rehearsing) < min(simulating)
 
 
-@pytest.mark.parametrize("schedule", ["441:6,cascade:6", "441:6,shower:6"])
-def test_a_schedule_from_441_switches(schedule):
-    """441 passes a ball promised at its own beat: judged at the new pattern's, no transition fitted, and the
-    juggler went on with 441 with no word of it (a transition must come within 3 s of the switch)."""
+@pytest.mark.parametrize("schedule", ["441:6,cascade:6", "441:6,shower:6", "cascade:6,441:6", "cascade:6,531:6"])
+def test_a_schedule_into_or_out_of_passes_switches_and_keeps_its_balls(schedule):
+    """Passes are timed at the beats they fall between (juggle_program.Program._tight_beats). Out of 441, its
+    promised pass judged at the new pattern's beat fitted no transition, and the juggler went on with 441 with
+    no word of it; into 441 and 531 from the cascade, a pass came 0.19 s after its hand's throw, and the hand
+    missed it (a ball dropped 0.8 s after the switch)."""
     result = simulate(juggle.scenario(juggle.Settings(schedule=schedule)))
     switches = kinds(result, "transition")
     assert len(switches) == 1 and 6.0 <= switches[0]["t"] <= 9.0

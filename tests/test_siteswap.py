@@ -102,11 +102,30 @@ def test_a_pass_promised_at_the_old_patterns_beat_is_judged_by_its_timing():
     with pytest.raises(ValueError):
         siteswap.transition(mask, [3], promised=promised, before=before, tight=True)
     throws, phase = siteswap.transition(mask, [3], promised=promised, before=before, tight=True,
-                                        tight_promised=False)
+                                        tight_beats=[False] * len(promised))
     assert throws[:2] == [4, 1]
     for v in throws:
         mask = siteswap.throw(mask, v)
     assert mask == siteswap.state([3], phase)
+
+
+def test_a_pass_is_tight_where_the_beats_it_falls_between_are():
+    # the cascade into 441: the ball for 441's 1 would come 0.19 s after its hand's 4, the beat before it
+    # the cascade's and the one after 441's; with that beat tight the transition keeps the 1 off it
+    mask = siteswap.state([3], 0)
+    loose = siteswap.transition(mask, [4, 4, 1], promised=(3, 3, 3), before=(3, 3))
+    tight = siteswap.transition(mask, [4, 4, 1], promised=(3, 3, 3), before=(3, 3), tight_beats=[False] * 3 + [True])
+    for throws, phase in (loose, tight):
+        m = mask
+        for v in throws:
+            m = siteswap.throw(m, v)
+        assert m == siteswap.state([4, 4, 1], phase)
+    def beats(throws, phase):   # the throws from two beats before the switch on
+        return [3, 3] + throws + [(4, 4, 1)[(phase + j) % 3] for j in range(6)]
+
+    was, now = beats(*loose), beats(*tight)
+    assert was[2 + 3] == 1 and was[2 + 1] not in (0, 1, 2)   # the pass that was missed
+    assert not (now[2 + 3] == 1 and now[2 + 1] not in (0, 1, 2))
 
 
 def test_a_named_pattern_written_as_its_siteswap_keeps_the_names_timing():

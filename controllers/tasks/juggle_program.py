@@ -144,7 +144,8 @@ class Program:
         new, old = self.patterns[self.pending], self.patterns[self.current]
         before = [self.slots[j].value for j in (k - 2, k - 1) if j in self.slots and j < self.committed]
         promised = [self.slots[k + i].expects if mask >> i & 1 else None for i in range(mask.bit_length())]
-        rules = dict(promised=promised, before=before, tight=jp.tight_passes(new), tight_promised=jp.tight_passes(old))
+        rules = dict(promised=promised, before=before, tight=jp.tight_passes(new),
+                     tight_beats=self._tight_beats(k, old, new, len(promised)))
         # no throw higher than either pattern's, if the rules allow it (a 6 between fountain and shower fails)
         for highest in (max(max(new.values), max(old.values)), siteswap.MAX_THROW):
             try:
@@ -158,6 +159,23 @@ class Program:
         self.queue = deque((v, self.pending) for v in throws)
         self.transitions.append((t, self.current, self.pending))
         self.current, self.phase, self.pending = self.pending, phase, None
+
+    def _tight_beats(self, k, old, new, settle):
+        """From beat k on, as far as the beats' times are set and one beat past: whether a 1 there would leave
+        its hand less than jp.EASY_VACANT after its throw two beats before (siteswap.transition's rule
+        `tight`), at the times the beats keep. A beat promised to a ball keeps the old pattern's pass timing
+        (its shift is set), the others take the new pattern's; the first beat not made yet comes a new beat
+        after the last. The cascade into 441 passed a ball 0.19 s after its hand's 4 (one gap the cascade's
+        0.26 s beat, one 441's 0.27), and the hand missed it."""
+        last = max(self.slots)
+        times = {j: s.t for j, s in self.slots.items() if j >= k - 2}
+        times[last + 1] = times[last] + new.beat
+        out = []
+        for j in range(k, last + 2):
+            p = old if j - k < settle else new
+            gap = times[j] - times[j - 2] if j - 2 in times else 2 * new.beat   # no beat 2 before the first
+            out.append(gap - jp.shift(p, 1) - p.dwell < jp.EASY_VACANT - 1e-9)
+        return out
 
     def _land(self, s):
         target = self.slot(s.k + s.value)

@@ -80,7 +80,7 @@ def throw(mask, value):
 PREFERRED = (3, 4, 5, 2, 6, 1, 7, 0)
 
 
-def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_THROW, tight_promised=None):
+def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_THROW, tight_beats=()):
     """(throws, phase): the shortest throws from state `mask` into pattern `values`, entering at `phase`,
     none higher than `highest`.
 
@@ -91,10 +91,10 @@ def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_TH
       cannot be thrown as the other;
     - `tight`: no 1 from a hand whose throw two beats before was an ordinary throw (not a 1, a hold or an
       empty beat): the new pattern's early pass leaves that hand no time to catch (the shower's timing).
-      `before` gives the throws on the two beats before the switch, for that rule. On the beats `promised`
-      covers, whose times the old pattern set, `tight_promised` says whether the rule holds there (None: as
-      on the others): 441 into the cascade passes its promised 1 after a 4 at 441's beat, where the pass is
-      not tight, though at the cascade's it would be."""
+      `before` gives the throws on the two beats before the switch, for that rule. `tight_beats` says, for
+      the first beats, whether the rule holds there (`tight` beyond): their times may be the old pattern's,
+      set before the switch (441 into the cascade passes its promised 1 at 441's beat, not tight there,
+      though at the cascade's it would be)."""
     n = len(values)
     entries = {}
     for phase in range(n):
@@ -103,14 +103,14 @@ def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_TH
     settle = len(promised)
 
     def fits(last2, value, beat):
-        rule = tight if beat >= settle or tight_promised is None else tight_promised
+        rule = tight_beats[beat] if beat < len(tight_beats) else tight
         return _keeps_timing(promised[beat] if beat < settle else None, value) and \
             not (rule and value == 1 and len(last2) == 2 and last2[0] not in (0, 1, 2))
 
     def entry(cur, last2, beat):
         for phase in entries.get(cur, ()):
             seq = list(last2)
-            for j in range(max(2, settle - beat)):
+            for j in range(max(2, settle - beat, len(tight_beats) - beat)):
                 value = values[(phase + j) % n]
                 if not fits(tuple(seq[-2:]), value, beat + j):
                     break

@@ -378,7 +378,7 @@ class Pilot:
                         ("objects", "actions", "collections", "frame_start", "frame_end", "fps", "settings"))
         if diffs:
             raise Failure("Esc changed the scene: " + "; ".join(diffs))
-        tempos = sorted({t.partition(",")[0] for t in rehearsed})
+        tempos = sorted({t.partition(",")[0].rpartition(": ")[0] for t in rehearsed})   # less the percent
         return (f"{REHEARSED}: status bar showed {tempos} (e.g. {rehearsed[-1]!r}), then Esc "
                 f"(last status {texts[-1]!r}); the scene as before; {bar}")
 

@@ -221,7 +221,7 @@ def resolve(text, dwell=None, flight=None, option="--pattern"):
     """The Pattern for `text` (a name or a siteswap) with the user's dwell and flight, checked."""
     name = str(text).strip().lower()
     values = siteswap.parse(NAMED.get(name, name), option)
-    _check_some_timing(name, values, option)
+    _check_a_timing_fits(name, values, option)
     # a named pattern's siteswap written out (4440) juggles on the name's timing
     same = next((n for n, v in NAMED.items() if tuple(siteswap.parse(v)) == tuple(values)), name)
     beat, d = TIMING.get(same, PASS_TIMING if 1 in values else TIMING_BY_HIGHEST.get(max(values), DEFAULT_TIMING))
@@ -253,7 +253,7 @@ def _slowed(p):
     return p
 
 
-def _check_some_timing(name, values, option):
+def _check_a_timing_fits(name, values, option):
     """Refuse, saying why, a valid siteswap that no beat and dwell fit, so the user is not sent after one.
 
     A 1 caught and passed straight back (711) leaves the hand no early throw to make room: each pass flies

@@ -204,10 +204,11 @@ def rest_point(hand, size=1.0):
     return (REST[0] * size, side * REST[1] * size, REST[2] * size)
 
 
-def tight_passes(p):
+def tight_passes(p, gap=None):
     """Whether p's early 1 leaves no time to catch for it after an ordinary throw from the same hand
-    (the shower's timing: its passing hand passes every ball, so in the pattern itself it never has to)."""
-    return 2 * p.beat - shift(p, 1) - p.dwell < EASY_VACANT - 1e-9
+    (the shower's timing: its passing hand passes every ball, so in the pattern itself it never has to),
+    the throws `gap` s apart (two of p's beats unless given: a transition's beats may be another's)."""
+    return (2 * p.beat if gap is None else gap) - shift(p, 1) - p.dwell < EASY_VACANT - 1e-9
 
 
 def timeline(p, beats=None):

@@ -174,7 +174,7 @@ class Program:
         for j in range(k, last + 2):
             p = old if j - k < settle else new
             gap = times[j] - times[j - 2] if j - 2 in times else 2 * new.beat   # no beat 2 before the first
-            out.append(gap - jp.shift(p, 1) - p.dwell < jp.EASY_VACANT - 1e-9)
+            out.append(jp.tight_passes(p, gap))
         return out
 
     def _land(self, s):

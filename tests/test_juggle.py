@@ -469,6 +469,62 @@ def test_an_empty_hand_has_no_throw_to_clear():
     assert ctrl.avoid(1, slot, release) == 0.0
 
 
+def test_collision_avoidance_finds_the_closest_approach_between_samples():
+    """Under one gravity two balls' separation changes linearly, so the closest approach is exact. A 4 rising
+    into a 5 falling head on (531 into 441) closes at 7 m/s: 30 samples over the flight passed it by."""
+    from active_motion.controllers.tasks.juggle_control import BALL_RADIUS, CLEAR, closest_approach
+    from active_motion.controllers.tasks.juggle_plan import flight
+    dt, end = 0.001, 0.9
+    rising = (np.array([0.34, 0.15, 1.3]), np.array([0.0, 0.2, 4.3]))
+    falling = (np.array([0.3, 0.25, 1.87]), np.array([0.0, -0.3, -3.0]))
+
+    def gaps(taus):
+        return np.linalg.norm(flight(*rising, taus, dt) - flight(*falling, taus, dt), axis=1)
+
+    unit = np.array([0.0, 1.0])
+    offset = flight(*rising, unit, dt) - flight(*falling, unit, dt)
+    nearest = closest_approach(offset[0], offset[1] - offset[0], end)
+    assert nearest == pytest.approx(gaps(np.linspace(0.0, end, 900001)).min(), abs=1e-6)
+    assert nearest < 2 * BALL_RADIUS + CLEAR < gaps(np.linspace(0.0, end, 30)).min()   # what 30 samples miss
+    # clipped to the interval: before the closest approach, the nearest is at its end
+    assert closest_approach(offset[0], offset[1] - offset[0], 0.05) == pytest.approx(gaps(np.array([0.05]))[0])
+
+
+def test_a_switch_keeps_every_ball_where_a_throw_would_meet_a_ball_in_the_air_head_on():
+    """531 into 441: the first 4 after the switch met the falling 5 head on, between the samples of the
+    prediction collision avoidance used to make (juggle_control.closest_approach)."""
+    result = simulate(juggle.scenario(juggle.Settings(schedule="531:4,441:4")))
+    assert len(kinds(result, "transition")) == 1
+    assert not kinds(result, "drop") and not kinds(result, "collision")
+
+
+def test_just_after_a_switch_collision_avoidance_reads_the_balls_where_they_fly():
+    """For SWITCH_SETTLE after a switch the balls in the air are predicted from their fitted flights, not
+    their plans: out of 441 into the fountain a plan was 5 cm off, and a 4 predicted clear struck a 4."""
+    from active_motion.controllers.tasks.juggle_control import FIT_SAMPLES, SWITCH_SETTLE
+    from active_motion.controllers.tasks.juggle_plan import flight
+    ctrl = juggle.scenario(juggle.Settings(seconds=1.0)).controller
+    hand = ctrl.hands[1]
+    slot = ctrl.program.slot(hand.k)
+    release = ctrl.release_state(1, slot)
+    free = next(b for b in range(ctrl.nb) if ctrl.rec.holder[b] < 0)
+    lift = np.array([0.0, 0.0, SEAT])
+    # planned 1 m to the side, seen flying right along the new throw's flight
+    ctrl.planned[free] = (hand.t_release, release[0] + lift + np.array([0.0, 1.0, 0.0]), release[1])
+    ctrl.released[free] = -1.0
+    now = ctrl.rec.now
+    taus = now - hand.t_release - ctrl.dt * np.arange(FIT_SAMPLES)[::-1]
+    ctrl.hist[:, free] = flight(release[0] + lift, release[1], taus, ctrl.step_dt)
+    ctrl.samples = FIT_SAMPLES
+    assert ctrl.avoid(1, slot, release) == 0.0               # in a steady pattern, by the plans
+    ctrl.program.transitions.append((now, 0, 0))
+    assert ctrl.avoid(1, slot, release) != 0.0               # just after a switch, by the flights seen
+    ctrl.rec.now = now + SWITCH_SETTLE + 0.01
+    assert ctrl.avoid(1, slot, release) == 0.0
+    result = simulate(juggle.scenario(juggle.Settings(schedule="441:6,fountain:6")))
+    assert len(kinds(result, "transition")) == 1
+    assert not kinds(result, "drop") and not kinds(result, "collision")
+
 def test_a_gentle_grip_opens_early_for_a_high_throw():
     """The gentle grip's fingers open slowly (350 deg/s): for a 6 or 7 they start HIGH_LEAD before the release;
     the quick grip's snap open, and keep their own lead."""

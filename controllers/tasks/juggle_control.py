@@ -39,10 +39,22 @@ AVOID_SHIFTS = (2, -2, 3, -3)
 #: outright let a 3 mm scatter (--variation 0.3) turn 423's first 4 back instead of forward, by 2 mm of
 #: predicted clearance, and it struck the arriving 3 (forward it passes 1.8 cm clear)
 AVOID_TIE = 0.01
+#: s after a switch in which collision avoidance reads the balls in the air from their fitted flights (seen)
+#: instead of their plans, and finds each pair's exact closest approach instead of sampling the new flight.
+#: The throws about a switch come from carries the new pattern's timing was not made for (a pass caught and
+#: thrown on 0.19 s later), and a plan was 5 cm off by the next throw (441 into the fountain: a 4 predicted
+#: 2 cm clear struck the falling 4); and a 4 rising into a 5 falling head on at 7 m/s passed between the
+#: samples (531 into 441). In a steady pattern the plans and the samples repeat each cycle, and with them the
+#: shifts chosen, which is what its cycles were made with: from the fitted flights, 73's 7s went forward,
+#: back, forward, and 193 of 358 siteswaps kept every ball instead of 208; at the exact approach, 212 did,
+#: but 139 instead of 153 at --variation 1. 1 s keeps two switches fewer (of 56) than 2 and 3 s
+SWITCH_SETTLE = 2.0
+STEADY_SAMPLES = 30   # points of the new ball's flight where a steady pattern's avoidance looks for the others
 #: m between the palm's centre (its seat) and any ball in the air while the palm follows a throw: the cup's
 #: lips reach 5 cm out, a ball's surface 3.5 cm in
 HAND_CLEAR = 0.09
 FOLLOW_TAUS = np.linspace(0.0, FOLLOW, 6)   # s into the follow where the palm's clearance is checked
+UNIT_TAUS = np.array([0.0, 1.0])   # s: two points of a flight, all a straight separation needs (closest_approach)
 CATCH_OVER_TOP = 0.02  # m: how far over juggle_patterns.Z_CATCH_TOP an early ball may be met
 HOLD_FORCE = BALL_MASS * (np.zeros(3) - G)   # load_force of a hand holding still
 
@@ -215,21 +227,27 @@ class JuggleController:
                 ctrl[a] = min(rate, max(-rate, (goal - act[adr]) / dt))
 
     # ------------------------------------------------------------------ estimation and throws
-    def predict(self, ball, slot):
-        """(catch time, ball centre, ball velocity) where the hand is to meet the ball for `slot`.
-
-        The ball's state comes from the parabola fitted to its last positions, or, just after the throw,
-        from the throw as planned. Plain floats: this runs every tick of every meet."""
-        if self.rec.holder[ball] >= 0:
-            return None
+    def seen(self, ball):
+        """(time, position, velocity) of a ball in the air, as lists: from the parabola fitted to its last
+        positions, or, just after the throw, from the throw as planned (None before its first throw)."""
         t = self.rec.now
         if self.samples >= FIT_SAMPLES and t - (FIT_SAMPLES - 1) * self.dt >= self.released[ball] + FIT_DELAY:
-            (p, v), t_ref = self.fit(self.hist[:, ball]), t
-        elif ball in self.planned:
+            p, v = self.fit(self.hist[:, ball])
+            return t, p, v
+        if ball in self.planned:
             t_ref, p, v = self.planned[ball]
-            p, v = p.tolist(), v.tolist()
-        else:
+            return t_ref, p.tolist(), v.tolist()
+        return None
+
+    def predict(self, ball, slot):
+        """(catch time, ball centre, ball velocity) where the hand is to meet the ball for `slot`, from where
+        it is seen to fly. Plain floats: this runs every tick of every meet."""
+        if self.rec.holder[ball] >= 0:
             return None
+        seen = self.seen(ball)
+        if seen is None:
+            return None
+        t_ref, p, v = seen
         z = (slot.catch_point[2] if slot.catch_point else jp.Z_BOTTOM + 0.2) + SEAT
         late = descent_time(p[2], v[2], z + CATCH_BAND[0], self.step_dt)
         if late is None:
@@ -269,15 +287,19 @@ class JuggleController:
     def avoid(self, side, slot, release):
         """Collision avoidance: 0, or the x shift of the release that clears every ball in the air.
 
-        The ballistic equations give the new ball's flight and each free ball's until it is caught; if
-        they pass closer than two radii, the release moves by twice the ball radius in x (the paper's
-        law), forward or back, whichever clears, else whichever clears more. The palm's follow must clear
-        them too (HAND_CLEAR): after a fast throw it rises through where a crossing ball tops out."""
+        The ballistic equations give the new ball's flight and each free ball's until it is caught (as
+        planned, or as seen for SWITCH_SETTLE after a switch); if they pass closer than two radii (and
+        CLEAR), the release moves by twice the ball radius in x (the paper's law), forward or back,
+        whichever clears, else whichever clears more. The palm's follow must clear them too (HAND_CLEAR):
+        after a fast throw it rises through where a crossing ball tops out."""
         if self.hands[side].ball is None:
             return 0.0     # an empty hand (its ball dropped on the way, 672 at 24 s) throws nothing to clear
         t0 = self.hands[side].t_release
-        taus = np.linspace(0.0, self.program.slot(slot.k + slot.value).catch_time - t0, 30)
-        others = [(self.planned[b], self.rec.catch_due.get(b, np.inf)) for b in range(self.nb)
+        span = self.program.slot(slot.k + slot.value).catch_time - t0
+        switches = self.program.transitions
+        settling = bool(switches) and self.rec.now - switches[-1][0] <= SWITCH_SETTLE
+        others = [(self.seen(b) if settling else self.planned[b], self.rec.catch_due.get(b, np.inf))
+                  for b in range(self.nb)
                   if b != self.hands[side].ball and self.rec.holder[b] < 0 and b in self.planned]
         if not others:
             return 0.0
@@ -285,7 +307,7 @@ class JuggleController:
 
         def clearance(shift):
             state = release if not shift else self.release_state(side, slot, release[0], shift, t0, rested)
-            return self._clearance(state, slot.value, t0, taus, others)
+            return self._clearance(state, slot.value, t0, span, others, exact=settling)
 
         if min(clearance(0.0)) >= 0.0:
             return 0.0
@@ -301,23 +323,35 @@ class JuggleController:
         best = max(c[0] for c in scores)
         return next(x for x, c in zip(tries, scores) if c[0] >= best - AVOID_TIE)
 
-    def _clearance(self, release, value, t0, taus, others):
-        """(ball, palm) margins: how far beyond two radii and CLEAR the new ball's flight, and beyond
-        HAND_CLEAR the palm's follow after it, keep from every other ball in the air (negative: too close)."""
+    def _clearance(self, release, value, t0, span, others, exact):
+        """(ball, palm) margins: how far beyond two radii and CLEAR the new ball's flight (`span` s, to its
+        catch) comes to each other ball in the air before that one's catch (_ball_gap), and beyond
+        HAND_CLEAR the palm's follow after it (negative: too close)."""
         lift = np.array([0.0, 0.0, SEAT])
-        mine = flight(release[0] + lift, release[1], taus, self.step_dt)
+        start = release[0] + lift
         palm = follow_path(t0, release, value).at(t0 + FOLLOW_TAUS) + lift
         ball_gap = hand_gap = np.inf
         for (t_ref, p, v), due in others:
-            live = t0 + taus < due
-            if live.any():
-                gap = np.linalg.norm(mine - flight(p, v, t0 + taus - t_ref, self.step_dt), axis=1)
-                ball_gap = min(ball_gap, gap[live].min())
+            ball_gap = min(ball_gap, self._ball_gap((t0, start, release[1]), span, (t_ref, p, v), due, exact))
             live = t0 + FOLLOW_TAUS < due
             if live.any():
                 gap = np.linalg.norm(palm - flight(p, v, t0 + FOLLOW_TAUS - t_ref, self.step_dt), axis=1)
                 hand_gap = min(hand_gap, gap[live].min())
         return ball_gap - 2 * BALL_RADIUS - CLEAR, hand_gap - HAND_CLEAR
+
+    def _ball_gap(self, new, span, other, due, exact):
+        """The least distance between the new ball's flight `new` (t0, position, velocity; `span` s long) and
+        the flight `other` (t, position, velocity) before its catch at `due`: `exact`, the closest approach,
+        else the least at STEADY_SAMPLES points of the new flight (inf where `other` is caught first)."""
+        (t0, p0, v0), (t_ref, p, v), dt = new, other, self.step_dt
+        if due <= t0:
+            return np.inf
+        if exact:
+            apart = flight(p0, v0, UNIT_TAUS, dt) - flight(p, v, t0 + UNIT_TAUS - t_ref, dt)
+            return closest_approach(apart[0], apart[1] - apart[0], min(span, due - t0))
+        taus = np.linspace(0.0, span, STEADY_SAMPLES)
+        gap = np.linalg.norm(flight(p0, v0, taus, dt) - flight(p, v, t0 + taus - t_ref, dt), axis=1)
+        return float(gap[t0 + taus < due].min())
 
     def thrown(self, side, ball, slot, release, t):
         lift = np.array([0.0, 0.0, SEAT])
@@ -335,6 +369,16 @@ class JuggleController:
 
     def derive(self, arrays):
         return self.rec.derive(arrays, self)
+
+
+def closest_approach(offset, rate, end):
+    """The least distance, over tau in [0, end], between two balls in free flight whose separation is
+    offset + rate tau: under one gravity it changes linearly, so the closest approach is exact. Sampled 30
+    times over the new ball's flight (31 ms apart), a 4 rising into a falling 5 head on at 7 m/s (531 into
+    441) was 12.8 cm from it at the nearest sample, 7.8 cm at the closest approach; they passed 6.6 cm
+    apart, and struck."""
+    tau = min(max(-float(offset @ rate) / max(float(rate @ rate), 1e-12), 0.0), end)
+    return float(np.linalg.norm(offset + rate * tau))
 
 
 def _span(idx):

@@ -248,3 +248,25 @@ def test_sixes_a_hand_throws_two_beats_apart_pass_clear_of_each_other(monkeypatc
     # elsewhere a 6 keeps the self path, as 4s do
     q = jp.resolve("645")
     assert jp.release_point(q, 1, 6, 6)[1] == -jp.GEOMETRY["self"]["release"]
+
+
+def test_a_transition_passes_no_ball_straight_back_where_the_beat_is_too_short():
+    # 531 into 5241 (beat 0.26 s): the shortest transition, 5 1 and into 5241 at its 1, passes a ball and
+    # passes it straight back (held 0.09 s, it left without its pass's speed and dropped); back-to-back 1s
+    # need a beat of juggle_patterns.MIN_PASS + MIN_DWELL
+    mask, values = 0b10011, [5, 2, 4, 1]
+    rules = dict(highest=5, promised=[3, 1, None, None, 1], before=[1, 5], tight=True,
+                 tight_beats=[False] * 5 + [True])
+
+    def beats(throws, phase):
+        return rules["before"] + throws + [values[(phase + j) % 4] for j in range(8)]
+
+    def in_a_row(seq):
+        return any(a == b == 1 for a, b in zip(seq, seq[1:]))
+
+    assert in_a_row(beats(*siteswap.transition(mask, values, **rules)))
+    throws, phase = siteswap.transition(mask, values, passes_in_a_row=False, **rules)
+    assert not in_a_row(beats(throws, phase))
+    for v in throws:
+        mask = siteswap.throw(mask, v)
+    assert mask == siteswap.state(values, phase)

@@ -80,11 +80,12 @@ def throw(mask, value):
 PREFERRED = (3, 4, 5, 2, 6, 1, 7, 0)
 
 
-def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_THROW, tight_beats=()):
+def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_THROW, tight_beats=(),
+               passes_in_a_row=True):
     """(throws, phase): the shortest throws from state `mask` into pattern `values`, entering at `phase`,
     none higher than `highest`.
 
-    Two timing rules narrow the choice (both off by default):
+    Three timing rules narrow the choice (all off by default):
     - `promised` gives, for the first beats, the throw each beat's ball was promised to its hand for (None
       for an empty beat); a ball promised for a 1 is passed or held (2) there, and no other becomes a 1.
       A 1 leaves early and is caught high and soon, another throw on the beat: a ball caught for one
@@ -94,7 +95,9 @@ def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_TH
       `before` gives the throws on the two beats before the switch, for that rule. `tight_beats` says, for
       the first beats, whether the rule holds there (`tight` beyond): their times may be the old pattern's,
       set before the switch (441 into the cascade passes its promised 1 at 441's beat, not tight there,
-      though at the cascade's it would be)."""
+      though at the cascade's it would be);
+    - `passes_in_a_row` False: no 1 straight after a 1 (the ball just passed, passed straight back), which
+      needs a longer beat than most patterns have (juggle_patterns._check_a_timing_fits)."""
     n = len(values)
     entries = {}
     for phase in range(n):
@@ -105,7 +108,8 @@ def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_TH
     def fits(last2, value, beat):
         rule = tight_beats[beat] if beat < len(tight_beats) else tight
         return _keeps_timing(promised[beat] if beat < settle else None, value) and \
-            not (rule and value == 1 and len(last2) == 2 and last2[0] not in (0, 1, 2))
+            not (rule and value == 1 and len(last2) == 2 and last2[0] not in (0, 1, 2)) and \
+            not (not passes_in_a_row and value == 1 and last2[-1:] == (1,))
 
     def entry(cur, last2, beat):
         for phase in entries.get(cur, ()):

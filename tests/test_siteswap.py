@@ -253,7 +253,7 @@ def test_sixes_a_hand_throws_two_beats_apart_pass_clear_of_each_other(monkeypatc
 def test_a_transition_passes_no_ball_straight_back_where_the_beat_is_too_short():
     # 531 into 5241 (beat 0.26 s): the shortest transition, 5 1 and into 5241 at its 1, passes a ball and
     # passes it straight back (held 0.09 s, it left without its pass's speed and dropped); back-to-back 1s
-    # need a beat of juggle_patterns.MIN_PASS + MIN_DWELL
+    # need a beat of juggle_patterns.BACK_TO_BACK_BEAT
     mask, values = 0b10011, [5, 2, 4, 1]
     rules = dict(highest=5, promised=[3, 1, None, None, 1], before=[1, 5], tight=True,
                  tight_beats=[False] * 5 + [True])

@@ -44,6 +44,8 @@ SLOW_STEPS = 15       # the default beat may grow by up to 0.15 s to fit a sites
 SLOW_DWELL = 0.09
 MIN_PASS = 0.25       # s: the shortest 1-throw: a 7 cm hop that lifts clear of the cup's lips
 MIN_DWELL = 0.08      # s: the hand needs this long to stop a ball and throw it again
+#: s: the least beat for a 1 caught and passed straight back: each pass flies the beat less the dwell
+BACK_TO_BACK_BEAT = MIN_PASS + MIN_DWELL
 MIN_VACANT = 0.12     # s: the empty hand needs the 0.05 s follow and a short meet
 EASY_VACANT = 0.2     # s: what a default timing leaves it, so the meet is not a lunge (juggle_patterns._slowed)
 MAX_FLIGHT = 1.6      # s: a 3 m rise; higher throws leave the camera and the arm's accuracy
@@ -258,13 +260,13 @@ def _check_a_timing_fits(name, values, option):
     """Refuse, saying why, a valid siteswap that no beat and dwell fit, so the user is not sent after one.
 
     A 1 caught and passed straight back (711) leaves the hand no early throw to make room: each pass flies
-    b - D, so back-to-back 1s need a beat of at least MIN_PASS + MIN_DWELL. The highest throw flies
+    b - D, so back-to-back 1s need a beat of at least BACK_TO_BACK_BEAT. The highest throw flies
     max(values) b - D, least at that beat and the shortest dwell (a longer dwell needs a longer beat still), and
     where even that is past MAX_FLIGHT no timing fits."""
     n = len(values)
     if not any(values[i] == 1 and values[(i + 1) % n] == 1 for i in range(n)):
         return
-    least, top = MIN_PASS + MIN_DWELL, max(values)
+    least, top = BACK_TO_BACK_BEAT, max(values)
     if top * least - MIN_DWELL > MAX_FLIGHT:
         raise InputError(option, name, f"no beat and dwell fit this siteswap: its back-to-back 1s (each flying at "
                                        f"least {MIN_PASS} s, each held at least {MIN_DWELL} s) need a beat of at "

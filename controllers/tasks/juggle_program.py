@@ -146,7 +146,7 @@ class Program:
         promised = [self.slots[k + i].expects if mask >> i & 1 else None for i in range(mask.bit_length())]
         rules = dict(promised=promised, before=before, tight=jp.tight_passes(new),
                      tight_beats=self._tight_beats(k, old, new, len(promised)),
-                     passes_in_a_row=min(old.beat, new.beat) >= jp.MIN_PASS + jp.MIN_DWELL - 1e-9)
+                     passes_in_a_row=min(old.beat, new.beat) >= jp.BACK_TO_BACK_BEAT - 1e-9)
         # no throw higher than either pattern's, if the rules allow it (a 6 between fountain and shower fails)
         for highest in (max(max(new.values), max(old.values)), siteswap.MAX_THROW):
             try:

@@ -97,7 +97,7 @@ def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_TH
       set before the switch (441 into the cascade passes its promised 1 at 441's beat, not tight there,
       though at the cascade's it would be);
     - `passes_in_a_row` False: no 1 straight after a 1 (the ball just passed, passed straight back), which
-      needs a longer beat than most patterns have (juggle_patterns._check_a_timing_fits)."""
+      needs a longer beat than most patterns have (juggle_patterns.BACK_TO_BACK_BEAT)."""
     n = len(values)
     entries = {}
     for phase in range(n):

@@ -232,13 +232,15 @@ def test_the_command_line_shows_the_rehearsal_before_the_simulation(tmp_path):
 
 
 @pytest.mark.parametrize("schedule", ["441:6,cascade:6", "441:6,shower:6", "cascade:6,441:6", "cascade:6,531:6",
-                                      "531:6,5241:6"])
+                                      "531:6,5241:6", "fountain:6,531:6", "423:6,531:6"])
 def test_a_schedule_into_or_out_of_passes_switches_and_keeps_its_balls(schedule):
     """Passes are timed at the beats they fall between (juggle_program.Program._tight_beats). Out of 441, its
     promised pass judged at the new pattern's beat fitted no transition, and the juggler went on with 441 with
     no word of it; into 441 and 531 from the cascade, a pass came 0.19 s after its hand's throw, and the hand
     missed it (a ball dropped 0.8 s after the switch). From 531 into 5241 a ball was passed and passed straight
-    back, held 0.09 s between (siteswap.transition's passes_in_a_row)."""
+    back, held 0.09 s between (siteswap.transition's passes_in_a_row). Into 531 from the fountain and from 423,
+    531's first 1 passed a 4 where 531 passes a 5, caught lower and wider 0.15 s after its hand's 5, and a ball
+    dropped 1.3 s after the switch (siteswap.transition's arrivals)."""
     result = simulate(juggle.scenario(juggle.Settings(schedule=schedule)))
     switches = kinds(result, "transition")
     assert len(switches) == 1 and 6.0 <= switches[0]["t"] <= 9.0

@@ -270,3 +270,34 @@ def test_a_transition_passes_no_ball_straight_back_where_the_beat_is_too_short()
     for v in throws:
         mask = siteswap.throw(mask, v)
     assert mask == siteswap.state(values, phase)
+
+
+def test_a_transition_gives_the_new_patterns_passes_the_balls_they_pass_in_the_pattern():
+    """423 into 531 at 1.75 m (the rules Program._switch gave): the shortest transition, 4 4 0, has 531's first
+    1 pass a 4 where 531 passes a 5; a 4 is caught lower and wider, 0.15 s after the hand's own 5, and the hand
+    missed it. Told what lands on the first beats, the transition passes 5s, a throw or two longer at most."""
+    mask, values = 0b1011, [5, 3, 1]
+    rules = dict(highest=5, promised=[2, 3, None, 2], before=[3, 4], tight=False, tight_beats=[True] * 5,
+                 passes_in_a_row=False)
+    arrivals = [4, 3, None, 4]
+
+    def passed(throws, phase):
+        """The throw each of the new pattern's 1s passes (what lands on it), over the beats the switch reaches."""
+        lands = {beat: v for beat, v in enumerate(arrivals) if v}
+        seq = throws + [values[(phase + j) % 3] for j in range(12)]
+        lands.update({j + v: v for j, v in enumerate(seq) if v})
+        return [lands[b] for b in range(len(throws), len(throws) + 8) if seq[b] == 1]
+
+    def reaches(throws, phase):
+        state = mask
+        for v in throws:
+            state = siteswap.throw(state, v)
+        return state == siteswap.state(values, phase)
+
+    shortest = siteswap.transition(mask, values, **rules)
+    assert reaches(*shortest) and 4 in passed(*shortest)
+    throws, phase = siteswap.transition(mask, values, arrivals=arrivals, **rules)
+    assert reaches(throws, phase) and set(passed(throws, phase)) == {5}
+    assert len(throws) <= len(shortest[0]) + siteswap.SPARE_THROWS
+    # with nothing said of what lands, the shortest, as before
+    assert siteswap.transition(mask, values, arrivals=(), **rules) == shortest

@@ -144,9 +144,10 @@ class Program:
         new, old = self.patterns[self.pending], self.patterns[self.current]
         before = [self.slots[j].value for j in (k - 2, k - 1) if j in self.slots and j < self.committed]
         promised = [self.slots[k + i].expects if mask >> i & 1 else None for i in range(mask.bit_length())]
+        arrivals = [self.slots[k + i].arrives if mask >> i & 1 else None for i in range(mask.bit_length())]
         rules = dict(promised=promised, before=before, tight=jp.tight_passes(new),
                      tight_beats=self._tight_beats(k, old, new, len(promised)),
-                     passes_in_a_row=min(old.beat, new.beat) >= jp.BACK_TO_BACK_BEAT - 1e-9)
+                     passes_in_a_row=min(old.beat, new.beat) >= jp.BACK_TO_BACK_BEAT - 1e-9, arrivals=arrivals)
         # no throw higher than either pattern's, if the rules allow it (a 6 between fountain and shower fails)
         for highest in (max(max(new.values), max(old.values)), siteswap.MAX_THROW):
             try:

@@ -78,10 +78,20 @@ def throw(mask, value):
 
 #: throws tried first in a transition: ordinary throws before holds, empty beats and quick passes
 PREFERRED = (3, 4, 5, 2, 6, 1, 7, 0)
+#: how many throws longer than the shortest a transition may be to keep its passes' arrivals (transition):
+#: a 1 caught off its own throw comes at another time and place. Into 531 (whose 1 passes a 5), a 3 landing
+#: on its first 1 came low and wide 0.15 s after the hand's 5, and the hand missed it; measured on the 56
+#: switches between two of cascade, shower, fountain, 441, 531, 423, 5241 and 42 (10 s each, 1.75 m), the
+#: shower, the fountain, 423 and 42 into 531 keep every ball with the arrivals kept (55 of 56, 51 before)
+SPARE_THROWS = 2
+#: the least throw after which a hand's next 1 must pass the ball its pattern gives it (_arrivals_kept): the
+#: hand comes down from high to catch for the pass. Asked of every 1, the rule's changed transitions also
+#: lost the cascade into 441 (6 s each: a collision 2.5 s after the switch) and 42 into 51414
+HIGH_BEFORE_PASS = 5
 
 
 def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_THROW, tight_beats=(),
-               passes_in_a_row=True):
+               passes_in_a_row=True, arrivals=()):
     """(throws, phase): the shortest throws from state `mask` into pattern `values`, entering at `phase`,
     none higher than `highest`.
 
@@ -97,7 +107,13 @@ def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_TH
       set before the switch (441 into the cascade passes its promised 1 at 441's beat, not tight there,
       though at the cascade's it would be);
     - `passes_in_a_row` False: no 1 straight after a 1 (the ball just passed, passed straight back), which
-      needs a longer beat than most patterns have (juggle_patterns.BACK_TO_BACK_BEAT)."""
+      needs a longer beat than most patterns have (juggle_patterns.BACK_TO_BACK_BEAT).
+
+    And one preference: `arrivals` gives, for the first beats, the throw whose ball lands there (None for
+    none). Then, of the transitions up to SPARE_THROWS longer than the shortest, the first is taken where
+    each 1 of the new pattern that its hand passes two beats after a throw of HIGH_BEFORE_PASS or more
+    passes a ball that arrives by the pattern's own throw for that 1, or a held one (_arrivals_kept); the
+    shortest where none does."""
     n = len(values)
     entries = {}
     for phase in range(n):
@@ -111,7 +127,9 @@ def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_TH
             not (rule and value == 1 and len(last2) == 2 and last2[0] not in (0, 1, 2)) and \
             not (not passes_in_a_row and value == 1 and last2[-1:] == (1,))
 
-    def entry(cur, last2, beat):
+    def entries_after(cur, last2, path):
+        """The phases the pattern may be entered at after `path`, the timing rules kept."""
+        beat, found = len(path), []
         for phase in entries.get(cur, ()):
             seq = list(last2)
             for j in range(max(2, settle - beat, len(tight_beats) - beat)):
@@ -120,28 +138,71 @@ def transition(mask, values, promised=(), before=(), tight=False, highest=MAX_TH
                     break
                 seq.append(value)
             else:
-                return phase
-        return None
+                found.append(phase)
+        return found
+
+    def kept(path, phases):
+        return next((phase for phase in phases if _arrivals_kept(values, phase, path, arrivals)), None)
 
     start = tuple(before[-2:])
-    if entry(mask, start, 0) is not None:
-        return [], entry(mask, start, 0)
-    seen, queue = {(mask, start, 0)}, deque([(mask, start, [])])
+    shortest = None
+    phases = entries_after(mask, start, [])
+    if phases:
+        phase = kept([], phases)
+        if phase is not None:
+            return [], phase
+        shortest = ([], phases[0])
+    seen, queue = {(mask, start, 0, ())}, deque([(mask, start, [])])
     while queue:
         cur, last2, path = queue.popleft()
+        if shortest is not None and len(path) >= len(shortest[0]) + SPARE_THROWS:
+            break
         for v in PREFERRED:
             nxt = throw(cur, v) if v <= highest else None
             if nxt is None or not fits(last2, v, len(path)):
                 continue
-            after = (last2 + (v,))[-2:]
-            phase = entry(nxt, after, len(path) + 1)
-            if phase is not None:
-                return path + [v], phase
-            key = (nxt, after, min(len(path) + 1, settle))
+            after, seq = (last2 + (v,))[-2:], path + [v]
+            phases = entries_after(nxt, after, seq)
+            if phases:
+                phase = kept(seq, phases)
+                if phase is not None:
+                    return seq, phase
+                shortest = shortest or (seq, phases[0])
+            key = (nxt, after, min(len(seq), settle), _in_flight(seq) if arrivals else ())
             if key not in seen:
                 seen.add(key)
-                queue.append((nxt, after, path + [v]))
+                queue.append((nxt, after, seq))
+    if shortest is not None:
+        return shortest
     raise ValueError(f"no transition from state {mask:b} into {values}")
+
+
+def _in_flight(path):
+    """(beats ahead, value) of the path's throws still in the air after it."""
+    return tuple(sorted((j + v - len(path), v) for j, v in enumerate(path) if v and j + v >= len(path)))
+
+
+def _arrivals_kept(values, phase, path, arrivals):
+    """Whether each 1 of `values` that its hand passes right after a high throw (HIGH_BEFORE_PASS), entered
+    at `phase` after the throws `path`, passes a ball that arrives by the throw that lands on that 1 in the
+    pattern itself, or one held there (a 2), over the beats the balls in the air at the switch (`arrivals`,
+    by beat) and the path's own throws reach."""
+    if not arrivals:
+        return True
+    n, start = len(values), len(path)
+    lands = {beat: v for beat, v in enumerate(arrivals) if v}
+    lands.update({j + v: v for j, v in enumerate(path) if v})
+    for beat in range(start, start + MAX_THROW + 1):
+        at = (phase + beat - start) % n
+        after_high = values[(at - 2) % n] >= HIGH_BEFORE_PASS
+        if values[at] == 1 and after_high and lands.get(beat, 2) not in (2, _arriving(values, at)):
+            return False
+    return True
+
+
+def _arriving(values, at):
+    """The throw of periodic pattern `values` whose ball lands on throw number `at`."""
+    return next(v for v in range(1, MAX_THROW + 1) if values[(at - v) % len(values)] == v)
 
 
 def _keeps_timing(promised, value):

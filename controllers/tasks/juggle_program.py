@@ -3,9 +3,10 @@
 Beat k falls at time t_k, the hands alternating (even beats the right hand). A beat's throw value is
 committed when its hand catches the ball for it (in beat order), so a pattern change requested by the
 user takes effect at the next catch, the paper's "waiting until the first ball in a pattern is caught":
-from the landing state there, the shortest transition throws (siteswap.transition) lead into the new
-pattern, whose beat, dwell, release and catch positions then apply. Beat times already promised to a
-ball in the air never move.
+from the landing state there, the shortest transition throws (siteswap.transition; up to two more where
+that gives the new pattern's passes the balls they pass in it) lead into the new pattern, whose beat,
+dwell, release and catch positions then apply. Beat times already promised to a ball in the air never
+move.
 """
 from collections import deque
 from dataclasses import dataclass, field

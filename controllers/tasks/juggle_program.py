@@ -144,8 +144,9 @@ class Program:
                 mask |= 1 << i
         new, old = self.patterns[self.pending], self.patterns[self.current]
         before = [self.slots[j].value for j in (k - 2, k - 1) if j in self.slots and j < self.committed]
-        promised = [self.slots[k + i].expects if mask >> i & 1 else None for i in range(mask.bit_length())]
-        arrivals = [self.slots[k + i].arrives if mask >> i & 1 else None for i in range(mask.bit_length())]
+        landing = [self.slots[k + i] if mask >> i & 1 else None for i in range(mask.bit_length())]
+        promised = [s.expects if s else None for s in landing]
+        arrivals = [s.arrives if s else None for s in landing]
         rules = dict(promised=promised, before=before, tight=jp.tight_passes(new),
                      tight_beats=self._tight_beats(k, old, new, len(promised)),
                      passes_in_a_row=min(old.beat, new.beat) >= jp.BACK_TO_BACK_BEAT - 1e-9, arrivals=arrivals)

@@ -137,7 +137,7 @@ class SimulateTask:
 
     def _stage(self, fraction):
         """What the status bar says runs: "Simulating juggle: 40%", or before it "Juggle: rehearsing tempo
-        1 of 4: 40%, then simulating" while the juggler tries its tempo (staged.Staged)."""
+        1 of 8: 40%, then simulating" while the juggler tries its tempo (staged.Staged)."""
         stage = getattr(self.runner, "stage", "simulating")
         if stage == "simulating":
             return f"Simulating {self.task}: {fraction * 100:.0f}%"

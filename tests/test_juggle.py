@@ -180,6 +180,50 @@ def test_a_pattern_left_at_its_own_timing_juggles_at_the_first_tempo_its_rehears
     assert result.meta["pattern_timing"][0]["beat"] == pytest.approx(chosen.beat)
 
 
+def test_where_no_tempo_keeps_every_ball_the_rehearsal_tries_them_with_the_feed_forward_ahead():
+    """7441 drops a ball within 3 s at each of its three tempos with the feed-forward formed at the tick's
+    start; with it formed ahead, at the tick's end, the fastest keeps every ball, and the bake juggles
+    there, and says so."""
+    scn = juggle.scenario(juggle.Settings(seconds=20.0, pattern="7441"))
+    tried = scn.extra_meta["rehearsal"]
+    start, ahead = [q for q in tried if "feed_forward" not in q], [q for q in tried if "feed_forward" in q]
+    assert len(start) == 3 and all(q["first_miss"] is not None for q in start)
+    assert tried[len(start):] == ahead and ahead[-1]["first_miss"] is None
+    assert scn.extra_meta["feed_forward"] == "ahead" and scn.controller.ahead
+    result = simulate(scn)
+    assert not kinds(result, "drop") and not kinds(result, "collision")
+    summary, _ = juggle.outcome(result.events, result.meta)
+    assert "with the feed-forward ahead" in summary
+
+
+def test_the_feed_forward_ahead_follows_a_fast_push_closer():
+    """At the tick's end the torque is formed for the state the arm reaches there: at the release of 441's
+    4s the palm is nearer its planned velocity than with the torque of the tick's start (across, 0.084 m/s
+    off on average, ahead 0.044)."""
+    s = juggle.Settings(seconds=4.0, pattern="441").resolved()
+    errors = {}
+    for ahead in (False, True):
+        scn = juggle._build(s, [(jp.resolve("441"), s.seconds)], ahead=ahead)
+        assert scn.controller.ahead is ahead and scn.extra_meta["feed_forward"] == ("ahead" if ahead else "start")
+        ctrl, thrown, off = scn.controller, scn.controller.thrown, []
+
+        def log(side, ball, slot, release, t, ctrl=ctrl, thrown=thrown, off=off):
+            if slot.value == 4:
+                off.append(_seat_velocity_error(scn, ctrl, side, release))
+            return thrown(side, ball, slot, release, t)
+        ctrl.thrown = log
+        result = simulate(scn)
+        assert not kinds(result, "drop") and not kinds(result, "collision")
+        errors[ahead] = float(np.mean(off))
+    assert len(off) >= 8 and errors[True] < 0.7 * errors[False]
+
+
+def _seat_velocity_error(scn, ctrl, side, release):
+    v = np.zeros(6)
+    mujoco.mj_objectVelocity(scn.model, scn.data, mujoco.mjtObj.mjOBJ_SITE, ctrl.seat[side], v, 0)
+    return np.linalg.norm(v[3:5] - release[1][:2])
+
+
 def test_only_a_default_timing_is_rehearsed_and_one_that_keeps_its_balls_stays():
     from active_motion.controllers.tasks import juggle_rehearsal as rehearsal
 
@@ -212,7 +256,8 @@ def test_a_rehearsal_runs_in_steps_with_its_progress_and_picks_the_same_tempo():
         staged.advance(50)
         seen.append((staged.stage, staged.fraction))
     stages = list(dict.fromkeys(stage for stage, _ in seen))
-    assert stages == ["rehearsing tempo 1 of 3", "rehearsing tempo 2 of 3", "simulating"]
+    # three tempos at the feed-forward of the tick's start, then the same three ahead: 6 tries at most
+    assert stages == ["rehearsing tempo 1 of 6", "rehearsing tempo 2 of 6", "simulating"]
     assert all(f == 0.0 for stage, f in seen if stage != "simulating")
     steps = staged.result()
     assert steps.meta["rehearsal"] == whole.meta["rehearsal"] and len(whole.meta["rehearsal"]) == 2
@@ -226,7 +271,7 @@ def test_the_command_line_shows_the_rehearsal_before_the_simulation(tmp_path):
     r = run_cli("bake", "juggle", "--seconds", "1", "--trace", tmp_path / "t.npz")
     assert r.returncode == 0, r.stderr
     lines = r.stderr.splitlines()
-    rehearsing = [k for k, line in enumerate(lines) if line.startswith("rehearsing tempo 1 of 4: ")]
+    rehearsing = [k for k, line in enumerate(lines) if line.startswith("rehearsing tempo 1 of 8: ")]
     simulating = [k for k, line in enumerate(lines) if line.startswith("simulating: ")]
     assert rehearsing and simulating and max(rehearsing) < min(simulating)
 

@@ -107,14 +107,16 @@ def scenario_steps(settings):
     pattern = jp.resolve(s.pattern, s.dwell, s.flight)
     if s.dwell is not None or s.flight is not None:
         return _build(s, [(pattern, s.seconds)])
-    pattern, tried = yield from rehearsal.rehearse(
-        lambda p, seconds: _build(replace(s, seconds=seconds), [(p, seconds)]), pattern, s.seconds)
-    return _build(s, [(pattern, s.seconds)], tried)
+    pattern, ahead, tried = yield from rehearsal.rehearse(
+        lambda p, seconds, ahead: _build(replace(s, seconds=seconds), [(p, seconds)], ahead=ahead),
+        pattern, s.seconds)
+    return _build(s, [(pattern, s.seconds)], tried, ahead)
 
 
-def _build(s, plan, rehearsed=()):
+def _build(s, plan, rehearsed=(), ahead=False):
     """The scenario of resolved settings `s` juggling `plan` ([(Pattern, seconds)]), with the tempos
-    `rehearsed` before it (juggle_rehearsal.rehearse) in its meta."""
+    `rehearsed` before it (juggle_rehearsal.rehearse) in its meta, its arms' feed-forward formed `ahead`
+    (JuggleController._feed_forward_ahead) or at the tick's start."""
     patterns, index = _unique([jp.sized(p, s.height) for p, _ in plan])
     n_balls = patterns[0].balls
     spec, rig, geo = juggle_model.build(bodies.adult(s.height, s.mass), n_balls)
@@ -122,7 +124,7 @@ def _build(s, plan, rehearsed=()):
     data = mujoco.MjData(model)
     program = Program(patterns, current=index[0])
     ctrl = JuggleController(model, data, geo, program, n_balls, CONTROL_DT,
-                            Scatter(np.random.default_rng(s.seed), s.variation))
+                            Scatter(np.random.default_rng(s.seed), s.variation), ahead=ahead)
     ctrl.schedule = _switch_times(plan, index)
     start(model, data, ctrl, geo)
     params = {"seconds": s.seconds, "pattern": s.pattern, "schedule": s.schedule, "dwell": s.dwell,
@@ -130,7 +132,7 @@ def _build(s, plan, rehearsed=()):
     meta = {"patterns": [p.name for p in patterns],
             "pattern_timing": [{"name": p.name, "siteswap": "".join(map(str, p.values)), "beat": p.beat,
                                 "dwell": p.dwell, "flight": p.flight} for p in patterns],
-            "rehearsal": list(rehearsed)}
+            "rehearsal": list(rehearsed), "feed_forward": "ahead" if ahead else "start"}
     return Scenario("juggle", params, spec, model, data, ctrl, CONTROL_DT, s.seconds, s.seed, rig, extra_meta=meta)
 
 

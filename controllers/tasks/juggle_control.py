@@ -6,7 +6,8 @@ is the actuator's activation, integrated from ctrl, so it ramps to the next tick
 stepping. Into that target goes the feed-forward of a simplified forward dynamics: the torque
 M(q) qdd_d + c(q, qd) (mj_mulM on the step's mass matrix, plus qfrc_bias: gravity, Coriolis), the
 kv dt qdd_d that implicit damping adds, and kv qd_d, divided by kp, so that
-kp (act - q) - kv qd = tau_ff + kp (q_d - q) + kv (qd_d - qd).
+kp (act - q) - kv qd = tau_ff + kp (q_d - q) + kv (qd_d - qd). A controller made `ahead` forms that torque
+at the state the arms are predicted to reach by the tick's end instead (_feed_forward_ahead).
 Joint targets come from the analytic inverse kinematics, solved once per planned path for all the ticks
 it covers (and 3 ms either side, for the velocity and acceleration). The per-tick Python is a handful of
 array operations; planning happens at state changes and when a catch estimate moves.
@@ -64,9 +65,10 @@ class JuggleController:
                      "sig_pattern": ()}
     derived_signals = tuple(signal_shapes)
 
-    def __init__(self, model, data, geo, program, n_balls, control_dt, scatter):
+    def __init__(self, model, data, geo, program, n_balls, control_dt, scatter, ahead=False):
         self.model, self.data, self.geo, self.program = model, data, geo, program
         self.scatter = scatter                        # juggle_scatter.Scatter: each throw's variation
+        self.ahead = ahead                            # the feed-forward at the tick's end (_feed_forward_ahead)
         self.dt, self.nb = control_dt, n_balls
         self.step_dt = model.opt.timestep
         self.signal_shapes = dict(self.signal_shapes, sig_ball_pos=(n_balls, 3), sig_ball_vel=(n_balls, 3),
@@ -84,7 +86,10 @@ class JuggleController:
         self.planned = {}                             # ball: (t, p, v) of its planned flight
         self.rec = Recorder(n_balls, model, self)
         self.events = self.rec.events
-        self._qacc = np.zeros(model.nv)
+        # ahead: a scratch copy of the state for the feed-forward, whose qacc holds the arms' planned
+        # accelerations, zero elsewhere (nothing steps it)
+        self._scratch = mujoco.MjData(model) if ahead else None
+        self._qacc = self._scratch.qacc if ahead else np.zeros(model.nv)
         self._mq = np.zeros(model.nv)
         self._views(data)
         self.schedule = []                            # (t, pattern index) switches asked for
@@ -127,6 +132,7 @@ class JuggleController:
         self.ball_pos_view = _rows(d.qpos, self.ball_qpos, self.nb)
         self.ball_vel_view = _rows(d.qvel, self.ball_dof, self.nb)
         self._bias = d.qfrc_bias
+        self._arm_q = self.arm_qpos.ravel()
         self._arm_act = _span(self.arm_act)
         self._act, self._act_span = d.act, _span(self.act_adr)
         self._ctrl = d.ctrl
@@ -155,16 +161,19 @@ class JuggleController:
     def _servo(self, k):
         """Set the arm servos to ramp to tick k's targets, feed-forward included (see the module doc).
 
-        In place on preallocated vectors (this runs every tick); M qdd_d + c is formed over all dofs, one
-        add, before the arm's entries are taken."""
+        In place on preallocated vectors (this runs every tick); M qdd_d + c is formed over all dofs before
+        the arm's entries are taken."""
         if self.filled[0] < k or self.filled[1] < k:
             self._hold(k)
         i = k % RING
         qdd, mq, target = self.qdd[i], self._mq, self._target
         self._qacc_arm[0][:] = qdd[:5]
         self._qacc_arm[1][:] = qdd[5:]
-        mujoco.mj_mulM(self.model, self.data, mq, self._qacc)
-        mq += self._bias
+        if self.ahead:
+            self._feed_forward_ahead(qdd, mq)
+        else:
+            mujoco.mj_mulM(self.model, self.data, mq, self._qacc)
+            mq += self._bias
         mq.take(self.arm_dof, out=target)
         target += self.kvdt_qdd[i]
         for h in (0, 1):
@@ -176,6 +185,30 @@ class JuggleController:
         target += self.q[i]
         target -= self._act[self._act_span]
         self._ctrl[self._arm_act] = np.divide(target, self.dt, out=target)
+
+    def _feed_forward_ahead(self, qdd, out):
+        """M(q) qdd_d + c(q, qd) into `out` (all dofs) at the state the arms are predicted to reach by the
+        tick's end, q + qd dt and qd + qdd_d dt (qdd: both arms' planned accelerations, already in the
+        scratch's qacc), by MuJoCo's recursive Newton-Euler (mj_rne) on a scratch copy of the state.
+
+        The set point, and this torque in it, arrives at the tick's end; formed at the tick's start, the
+        torque lags the arm's motion by a tick, and a fast push falls behind its plan: 744's 7s left 0.07
+        m/s back (ahead: 0.04 forward), its 4s 0.04 m/s back (ahead: 0.004), 441's 4s 0.055 m/s off on
+        average (0.021). The patterns' other timings and clearances were made with the lag, though: ahead
+        for every pattern, 235 of the 358 siteswaps of up to four throws that repeat no shorter one kept
+        every ball for 30 s instead of 208, but 73, 636 and 036 lost theirs, and four switches into 441 a
+        ball (a hand's follow, on its plan now, struck a 3 crossing at the top of its arc). So only a
+        rehearsal in which no tempo kept every ball tries it (juggle_rehearsal)."""
+        d, ahead, dt = self.data, self._scratch, self.dt
+        ahead.qpos[:] = d.qpos
+        ahead.qvel[:] = d.qvel
+        arm_qd = d.qvel[self.arm_dof]
+        ahead.qpos[self._arm_q] += arm_qd * dt
+        ahead.qvel[self.arm_dof] = arm_qd + qdd * dt
+        mujoco.mj_kinematics(self.model, ahead)
+        mujoco.mj_comPos(self.model, ahead)
+        mujoco.mj_comVel(self.model, ahead)
+        mujoco.mj_rne(self.model, ahead, 1, out)
 
     def _ball_load(self, h, i):
         """Joint torques that carry a held ball's weight and inertia: J_seat^T m (a_d - g)."""

@@ -140,10 +140,15 @@ def _rehearsed(tried):
     own, kept = tried[0], [q for q in tried if q["first_miss"] is None]
     lost = f"its own {own['beat']:.2f} s lost a ball at {own['first_miss']:.2f} s in rehearsal"
     if kept:
-        return f", at a beat of {kept[0]['beat']:.2f} s ({lost})"
+        return f", at a beat of {kept[0]['beat']:.2f} s{_ahead(kept[0])} ({lost})"
     longest = max(tried, key=lambda q: q["first_miss"])
-    return (f", at a beat of {longest['beat']:.2f} s, the tempo that kept every ball longest in rehearsal "
-            f"({longest['first_miss']:.2f} s; none of the {len(tried)} tried kept them all)")
+    return (f", at a beat of {longest['beat']:.2f} s{_ahead(longest)}, the tempo that kept every ball longest in "
+            f"rehearsal ({longest['first_miss']:.2f} s; none of the {len(tried)} tried kept them all)")
+
+
+def _ahead(tried):
+    """How a rehearsal's try of the second round is told (juggle_rehearsal): its feed-forward ahead."""
+    return " with the feed-forward ahead" if tried.get("feed_forward") == "ahead" else ""
 
 
 def _count(n, one, many):

@@ -4,16 +4,19 @@ The paper's juggler juggles at the timing it is given. Here, where the user give
 flight, the pattern's default timing (juggle_patterns.resolve) is where the juggler starts, not a promise:
 it juggles the first REHEARSAL seconds at it and, if a ball drops or two meet in the air, at each of
 TEMPOS in turn (the beat and the dwell moved together, so the empty hand's time moves by the same), and
-the bake juggles the first tempo that kept every ball, else the one that kept them longest. A rehearsal is
-the bake's own deterministic simulation, so the same inputs and seed choose the same tempo. The trials
-are runs in their own right (Trial, yielded by `rehearse`): the operator and the command line make them in
-steps (staged.Staged), so the status bar and stderr show them and Esc stops them like the bake.
+the bake juggles the first tempo that kept every ball. Where none did, it tries them again with the arms'
+feed-forward formed ahead, at the tick's end (juggle_control.JuggleController._feed_forward_ahead), and
+failing that the bake juggles the try that kept them longest. A rehearsal is the bake's own deterministic
+simulation, so the same inputs and seed choose the same tempo. The trials are runs in their own right
+(Trial, yielded by `rehearse`): the operator and the command line make them in steps (staged.Staged), so
+the status bar and stderr show them and Esc stops them like the bake.
 
 Measured on every siteswap of up to four throws (383, 30 s, 1.75 m): 188 keep every ball at the default
-tempo, 230 with the rehearsal (744, 753 and 447 among the 42 more; of those with a 7, 42 of 163 instead of 21),
-and none that kept them before stops. Each tempo tried alone, 20 ms faster gained 28, 20 ms slower 8 and 40 ms
-faster 30, overlapping. The named patterns, and every pattern that keeps its balls at its default tempo
-through the rehearsal, juggle exactly as before.
+tempo, 230 with the tempos (744, 753 and 447 among the 42 more; of those with a 7, 42 of 163 instead of 21),
+261 with the second round too (615 and 6451 among the 31 more; at 1.65 m, 132, 193 and 244), and none that
+kept them before stops. Each tempo tried alone, 20 ms faster gained 28, 20 ms slower 8 and 40 ms faster 30,
+overlapping. The named patterns, and every pattern that one of the tempos keeps through the rehearsal,
+juggle exactly as before: the feed-forward ahead is tried only after them all.
 """
 from dataclasses import replace
 
@@ -25,6 +28,7 @@ REHEARSAL = 10.0             # s juggled at each tempo tried (of the failures, 9
 TEMPOS = (0.0, -0.02, 0.02, -0.04)   # s added to the default beat and dwell, in the order tried
 RATE = 10.0                  # Hz: a rehearsal's trace is not kept (and the motion does not depend on its rate)
 MISSES = ("drop", "collision")
+AHEAD = {"feed_forward": "ahead"}   # what marks a try of the second round in `tried`
 
 
 def tempos(p):
@@ -41,23 +45,25 @@ def tempos(p):
 
 
 def rehearse(build, pattern, seconds):
-    """Generator: yields each tempo's Trial for the caller to run to its end (staged.drive, staged.Staged),
-    and returns (pattern, tried): the tempo to juggle `pattern` at, and what each tempo tried did.
+    """Generator: yields each try's Trial for the caller to run to its end (staged.drive, staged.Staged),
+    and returns (pattern, ahead, tried): the tempo to juggle `pattern` at, whether with the feed-forward
+    ahead, and what each try did.
 
-    `build(p, seconds)` makes the Scenario of pattern p for that many seconds. `tried` lists, per tempo, its
-    beat, dwell and the time of its first drop or collision (None: it kept every ball)."""
-    tried, best, best_miss = [], pattern, -1.0
-    options = tempos(pattern)
-    for k, q in enumerate(options):
-        trial = Trial(build(q, min(seconds, REHEARSAL)), f"rehearsing tempo {k + 1} of {len(options)}")
+    `build(p, seconds, ahead)` makes the Scenario of pattern p for that many seconds. `tried` lists, per
+    try, its beat, dwell and the time of its first drop or collision (None: it kept every ball), and
+    `"feed_forward": "ahead"` for a try of the second round."""
+    tried, best, best_miss = [], (pattern, False), -1.0
+    options = [(q, ahead) for ahead in (False, True) for q in tempos(pattern)]
+    for k, (q, ahead) in enumerate(options):
+        trial = Trial(build(q, min(seconds, REHEARSAL), ahead), f"rehearsing tempo {k + 1} of {len(options)}")
         yield trial
         miss = trial.first_miss()
-        tried.append({"beat": q.beat, "dwell": q.dwell, "first_miss": miss})
+        tried.append({"beat": q.beat, "dwell": q.dwell, "first_miss": miss, **(AHEAD if ahead else {})})
         if miss is None:
-            return q, tried
+            return q, ahead, tried
         if miss > best_miss:
-            best, best_miss = q, miss
-    return best, tried
+            best, best_miss = (q, ahead), miss
+    return (*best, tried)
 
 
 class Trial:

@@ -13,7 +13,7 @@ Starts Blender with the installed extension and the driver (tests/real/driver.py
   progress   click "Simulate Swing"; mid-run screenshot; the driver reads back the status text
   esc        Esc cancels; the scene is exactly as before (objects, actions, frame range)
   rehearsal  click "Simulate Juggle" for a siteswap rehearsed at its default tempo: the status bar shows
-             "Juggle: rehearsing tempo K of 4"; Esc leaves the scene as it was
+             "Juggle: rehearsing tempo K of M"; Esc leaves the scene as it was
   bake       seconds back to 40, click "Simulate Swing" again and let it run to the end: the rig is baked
   undo       one Ctrl+Z removes the whole bake; Ctrl+Shift+Z brings it back
   save-quit  save (the driver: File > Save As), quit with Ctrl+Q

@@ -205,23 +205,25 @@ def test_the_feed_forward_ahead_follows_a_fast_push_closer():
     for ahead in (False, True):
         scn = juggle._build(s, [(jp.resolve("441"), s.seconds)], ahead=ahead)
         assert scn.controller.ahead is ahead and scn.extra_meta["feed_forward"] == ("ahead" if ahead else "start")
-        ctrl, thrown, off = scn.controller, scn.controller.thrown, []
-
-        def log(side, ball, slot, release, t, ctrl=ctrl, thrown=thrown, off=off):
-            if slot.value == 4:
-                off.append(_seat_velocity_error(scn, ctrl, side, release))
-            return thrown(side, ball, slot, release, t)
-        ctrl.thrown = log
-        result = simulate(scn)
-        assert not kinds(result, "drop") and not kinds(result, "collision")
-        errors[ahead] = float(np.mean(off))
-    assert len(off) >= 8 and errors[True] < 0.7 * errors[False]
+        errors[ahead] = _release_errors(scn, 4)
+    assert len(errors[True]) >= 8 and np.mean(errors[True]) < 0.7 * np.mean(errors[False])
 
 
-def _seat_velocity_error(scn, ctrl, side, release):
-    v = np.zeros(6)
-    mujoco.mj_objectVelocity(scn.model, scn.data, mujoco.mjtObj.mjOBJ_SITE, ctrl.seat[side], v, 0)
-    return np.linalg.norm(v[3:5] - release[1][:2])
+def _release_errors(scn, value):
+    """Run `scn`, keeping every ball, and return for each throw of `value` how far (m/s) the palm's velocity
+    across at the release is from the planned release velocity."""
+    ctrl, thrown, off = scn.controller, scn.controller.thrown, []
+
+    def log(side, ball, slot, release, t):
+        if slot.value == value:
+            v = np.zeros(6)
+            mujoco.mj_objectVelocity(scn.model, scn.data, mujoco.mjtObj.mjOBJ_SITE, ctrl.seat[side], v, 0)
+            off.append(np.linalg.norm(v[3:5] - release[1][:2]))
+        return thrown(side, ball, slot, release, t)
+    ctrl.thrown = log
+    result = simulate(scn)
+    assert not kinds(result, "drop") and not kinds(result, "collision")
+    return off
 
 
 def test_only_a_default_timing_is_rehearsed_and_one_that_keeps_its_balls_stays():

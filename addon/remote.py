@@ -57,11 +57,10 @@ class SubprocessRunner:
         for line in self.proc.stderr:
             stage, colon, pct = line.strip().partition(": ")
             if colon and (stage == "simulating" or stage.startswith("rehearsing tempo ")):
-                self.stage, fraction = stage, float(pct.rstrip("%")) / 100.0
-                if stage == "simulating":
-                    self.fraction = fraction
-                else:
-                    self.stage_fraction = fraction
+                # a try of the rehearsal covers the clip and may be the bake, so it moves the bar too (Staged)
+                self.stage, self.fraction = stage, float(pct.rstrip("%")) / 100.0
+                if stage != "simulating":
+                    self.stage_fraction = self.fraction
             elif line.strip():
                 self.errors.append(line.strip())
 

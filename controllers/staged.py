@@ -5,7 +5,9 @@ made first, each with `advance(events)`, `done`, `fraction` and a `label`, and r
 it has seen them. `drive` runs such a generator straight through; `Staged` runs it in steps, with the
 Runner's interface, so a modal operator shows the rehearsal's progress and Esc stops it like the bake.
 Either way the runs, and so the scenario chosen, are the same: what a run does never depends on how
-its events are split into steps.
+its events are split into steps. A run may offer to record as the bake records (`record_as`, which
+`Staged` calls before it starts) and to be the bake of the scenario returned (`as_bake`): then `Staged`
+keeps it instead of simulating the same clip again.
 """
 from .sim import Runner
 
@@ -28,16 +30,23 @@ class Staged:
 
     def __init__(self, steps, trace_rate=200.0, frame_times=()):
         self._steps, self._runner_args = steps, (trace_rate, frame_times)
-        self.main = self.scn = None
+        self.main = self.scn = self.current = None
         self._next()
 
     def _next(self):
-        """On to the next run: the generator's next, or the bake's own once it returns the scenario."""
+        """On to the next run: the generator's next, recorded as the bake records where it can be, or the
+        bake's own once it returns the scenario: the last run, where that run is the bake (as_bake), else
+        a new Runner."""
         try:
             self.current = self._steps.send(None)
         except StopIteration as stop:
-            self.scn = stop.value
-            self.main = self.current = Runner(self.scn, *self._runner_args)
+            kept = getattr(self.current, "as_bake", None)
+            self.main = (kept(stop.value) if kept else None) or Runner(stop.value, *self._runner_args)
+            self.scn, self.current = self.main.scn, self.main
+            return
+        record = getattr(self.current, "record_as", None)
+        if record:
+            record(*self._runner_args)
 
     @property
     def done(self):
@@ -45,8 +54,8 @@ class Staged:
 
     @property
     def fraction(self):
-        """Of the bake's own run: the runs before it take no share (how many there are is not known)."""
-        return self.main.fraction if self.main is not None else 0.0
+        """Of the run going now: each run before the bake's covers the clip, and may be the bake."""
+        return self.current.fraction
 
     @property
     def stage(self):
@@ -75,6 +84,8 @@ class Staged:
             if progress:
                 progress(self.stage_fraction, self.stage)
             self.advance(STEP_EVENTS)
+        if progress and self.main.done:   # the last run before it was the bake
+            progress(1.0)
         return self.main.run(progress, every)
 
     def result(self):

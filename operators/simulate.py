@@ -136,12 +136,12 @@ class SimulateTask:
             context.workspace.status_text_set(f"{self._stage(fraction)} (Esc to cancel)")
 
     def _stage(self, fraction):
-        """What the status bar says runs: "Simulating juggle: 40%", or before it "Juggle: rehearsing tempo
-        1 of 8: 40%, then simulating" while the juggler tries its tempo (staged.Staged)."""
+        """What the status bar says runs: "Simulating juggle: 40%", or "Juggle: rehearsing tempo 1 of 8: 40%"
+        while the juggler tries its tempo (staged.Staged): the try that keeps every ball is the bake."""
         stage = getattr(self.runner, "stage", "simulating")
         if stage == "simulating":
             return f"Simulating {self.task}: {fraction * 100:.0f}%"
-        return f"{self.task.capitalize()}: {stage}: {self.runner.stage_fraction * 100:.0f}%, then simulating"
+        return f"{self.task.capitalize()}: {stage}: {self.runner.stage_fraction * 100:.0f}%"
 
     def _cleanup(self, context):
         wm = context.window_manager

@@ -207,7 +207,7 @@ def test_the_status_bar_and_the_child_process_say_when_the_juggler_rehearses():
 
     rehearsing = SimpleNamespace(stage="rehearsing tempo 2 of 4", stage_fraction=0.4)
     text = SimulateTask._stage(SimpleNamespace(task="juggle", runner=rehearsing), 0.0)
-    assert text == "Juggle: rehearsing tempo 2 of 4: 40%, then simulating"
+    assert text == "Juggle: rehearsing tempo 2 of 4: 40%"
     plain = SimpleNamespace(task="swing", runner=SimpleNamespace(stage="simulating"))
     assert SimulateTask._stage(plain, 0.25) == "Simulating swing: 25%"
     # the child's stderr, as controllers.worker prints it, read back by the fallback's runner
@@ -216,7 +216,7 @@ def test_the_status_bar_and_the_child_process_say_when_the_juggler_rehearses():
     child.proc = SimpleNamespace(stderr=iter(["rehearsing tempo 1 of 4: 35%\n"]))
     child._read()
     assert (child.stage, child.stage_fraction) == ("rehearsing tempo 1 of 4", 0.35)
-    assert (child.fraction, child.errors) == (0.0, [])
+    assert (child.fraction, child.errors) == (0.35, [])
     child.proc = SimpleNamespace(stderr=iter(["simulating: 12%\n", "error: --pattern: got '711'\n"]))
     child._read()
     assert (child.stage, child.fraction, child.errors) == ("simulating", 0.12, ["error: --pattern: got '711'"])

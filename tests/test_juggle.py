@@ -180,6 +180,21 @@ def test_a_pattern_left_at_its_own_timing_juggles_at_the_first_tempo_its_rehears
     assert result.meta["pattern_timing"][0]["beat"] == pytest.approx(chosen.beat)
 
 
+def test_a_try_that_drops_a_ball_late_in_the_clip_is_not_the_bake():
+    """Each try covers the whole clip: 1227 juggled 20 ms faster keeps every ball for 10 s and drops one
+    at 10.04 s (a rehearsal of the first 10 s took that tempo); the rehearsal goes on, and 40 ms faster
+    keeps every ball to the end of the 12 s clip, the bake kept from the rehearsal."""
+    from active_motion.controllers import tasks
+
+    result = tasks.runner(juggle, juggle.Settings(seconds=12.0, pattern="1227").resolved(), 200.0).run()
+    tried = result.meta["rehearsal"]
+    assert [q["first_miss"] is None for q in tried] == [False, False, False, True]
+    assert 10.0 < tried[1]["first_miss"] < 12.0
+    assert result.meta["pattern_timing"][0]["beat"] == pytest.approx(tried[-1]["beat"])
+    assert not kinds(result, "drop") and not kinds(result, "collision")
+    assert result.trace.count == 12 * 200 + 1
+
+
 def test_where_no_tempo_keeps_every_ball_the_rehearsal_tries_them_with_the_feed_forward_ahead():
     """7441 drops a ball within 3 s at each of its three tempos with the feed-forward formed at the tick's
     start; with it formed ahead, at the tick's end, the fastest keeps every ball, and the bake juggles
@@ -244,8 +259,8 @@ def test_only_a_default_timing_is_rehearsed_and_one_that_keeps_its_balls_stays()
 
 def test_a_rehearsal_runs_in_steps_with_its_progress_and_picks_the_same_tempo():
     """The operator and the command line run the rehearsal in steps (staged.Staged), so the status bar and
-    stderr show it and Esc stops it: its stages come before the bake's own run, which reports no progress
-    meanwhile, and the bake is the one juggle.scenario makes in one go, bit for bit."""
+    stderr show it and Esc stops it: each try covers the clip, stops at its first miss, and the one that
+    kept every ball is kept as the bake, which is the one juggle.scenario makes in one go, bit for bit."""
     from active_motion.controllers import tasks
     from active_motion.controllers.staged import Staged
 
@@ -260,7 +275,11 @@ def test_a_rehearsal_runs_in_steps_with_its_progress_and_picks_the_same_tempo():
     stages = list(dict.fromkeys(stage for stage, _ in seen))
     # three tempos at the feed-forward of the tick's start, then the same three ahead: 6 tries at most
     assert stages == ["rehearsing tempo 1 of 6", "rehearsing tempo 2 of 6", "simulating"]
-    assert all(f == 0.0 for stage, f in seen if stage != "simulating")
+    # the first try's progress is of the clip; it stops soon after its miss at 3.18 s (0.64 of the clip: a
+    # drop is seen as the ball nears the floor), not at the clip's end
+    first = [f for stage, f in seen if stage == "rehearsing tempo 1 of 6"]
+    assert 0.0 < first[0] < 0.5 < first[-1] < 0.8
+    assert seen.index(("simulating", 1.0)) == len(seen) - 1   # the second try was the bake: nothing run again
     steps = staged.result()
     assert steps.meta["rehearsal"] == whole.meta["rehearsal"] and len(whole.meta["rehearsal"]) == 2
     a, b = whole.trace.arrays(), steps.trace.arrays()

@@ -1,6 +1,6 @@
 """Juggling (the paper's figures 8 and 9): cascade, shower, fountain, any vanilla siteswap, transitions."""
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -108,8 +108,7 @@ def scenario_steps(settings):
     if s.dwell is not None or s.flight is not None:
         return _build(s, [(pattern, s.seconds)])
     pattern, ahead, tried = yield from rehearsal.rehearse(
-        lambda p, seconds, ahead: _build(replace(s, seconds=seconds), [(p, seconds)], ahead=ahead),
-        pattern, s.seconds)
+        lambda p, ahead: _build(s, [(p, s.seconds)], ahead=ahead), pattern)
     return _build(s, [(pattern, s.seconds)], tried, ahead)
 
 

@@ -2,20 +2,24 @@
 
 The paper's juggler juggles at the timing it is given. Here, where the user gives neither a dwell nor a
 flight, the pattern's default timing (juggle_patterns.resolve) is where the juggler starts, not a promise:
-it juggles the first REHEARSAL seconds at it and, if a ball drops or two meet in the air, at each of
-TEMPOS in turn (the beat and the dwell moved together, so the empty hand's time moves by the same), and
-the bake juggles the first tempo that kept every ball. Where none did, it tries them again with the arms'
-feed-forward formed ahead, at the tick's end (juggle_control.JuggleController._feed_forward_ahead), and
-failing that the bake juggles the try that kept them longest. A rehearsal is the bake's own deterministic
-simulation, so the same inputs and seed choose the same tempo. The trials are runs in their own right
-(Trial, yielded by `rehearse`): the operator and the command line make them in steps (staged.Staged), so
-the status bar and stderr show them and Esc stops them like the bake.
+it juggles the clip at it and, if a ball drops or two meet in the air, stops there and juggles it at each
+of TEMPOS in turn (the beat and the dwell moved together, so the empty hand's time moves by the same), and
+the bake juggles the first tempo that kept every ball to the clip's end. Where none did, it tries them
+again with the arms' feed-forward formed ahead, at the tick's end
+(juggle_control.JuggleController._feed_forward_ahead), and failing that the bake juggles the try that kept
+them longest. A rehearsal is the bake's own deterministic simulation, so the same inputs and seed choose
+the same tempo; the try that kept every ball is the bake itself, which the operator and the command line
+keep instead of simulating it again (Trial.as_bake). The trials are runs in their own right (Trial,
+yielded by `rehearse`): the operator and the command line make them in steps (staged.Staged), so the
+status bar and stderr show them and Esc stops them like the bake.
 
 Measured on every siteswap of up to four throws (383, 30 s, 1.75 m): 188 keep every ball at the default
 tempo, 230 with the tempos (744, 753 and 447 among the 42 more; of those with a 7, 42 of 163 instead of 21),
-261 with the second round too (615 and 6451 among the 31 more; at 1.65 m, 132, 193 and 244), and none that
-kept them before stops. Each tempo tried alone, 20 ms faster gained 28, 20 ms slower 8 and 40 ms faster 30,
-overlapping. The named patterns, and every pattern that one of the tempos keeps through the rehearsal,
+261 with the second round too (615 and 6451 among the 31 more; at 1.65 m, 132, 193 and 244), each try
+covering the clip's first 10 s, and 276 with each covering the whole clip (1227, 267 and 7702 among the 15
+more, each kept through 10 s by a tempo that dropped a ball later; at 1.65 m, 268, 552 among the 24 more);
+none that kept them before stops. Each tempo tried alone, 20 ms faster gained 28, 20 ms slower 8 and 40 ms
+faster 30, overlapping. The named patterns, and every pattern that one of the tempos keeps through the clip,
 juggle exactly as before: the feed-forward ahead is tried only after them all.
 """
 from dataclasses import replace
@@ -24,11 +28,12 @@ from ..errors import InputError, SimulationError
 from ..sim import Runner
 from . import juggle_patterns as jp
 
-REHEARSAL = 10.0             # s juggled at each tempo tried (of the failures, 9 in 10 show within 5 s)
 TEMPOS = (0.0, -0.02, 0.02, -0.04)   # s added to the default beat and dwell, in the order tried
-RATE = 10.0                  # Hz: a rehearsal's trace is not kept (and the motion does not depend on its rate)
+RATE = 10.0                  # Hz: the trace of a try made in one go (staged.drive), which nobody keeps
 MISSES = ("drop", "collision")
 AHEAD = {"feed_forward": "ahead"}   # what marks a try of the second round in `tried`
+#: events of a try between two looks for its first miss (a try stops there: what follows is not needed)
+CHECK_EVENTS = 100
 
 
 def tempos(p):
@@ -44,18 +49,18 @@ def tempos(p):
     return out
 
 
-def rehearse(build, pattern, seconds):
+def rehearse(build, pattern):
     """Generator: yields each try's Trial for the caller to run to its end (staged.drive, staged.Staged),
     and returns (pattern, ahead, tried): the tempo to juggle `pattern` at, whether with the feed-forward
     ahead, and what each try did.
 
-    `build(p, seconds, ahead)` makes the Scenario of pattern p for that many seconds. `tried` lists, per
-    try, its beat, dwell and the time of its first drop or collision (None: it kept every ball), and
-    `"feed_forward": "ahead"` for a try of the second round."""
+    `build(p, ahead)` makes the Scenario of the clip with pattern p. `tried` lists, per try, its beat, dwell
+    and the time of its first drop or collision (None: it kept every ball), and `"feed_forward": "ahead"`
+    for a try of the second round."""
     tried, best, best_miss = [], (pattern, False), -1.0
     options = [(q, ahead) for ahead in (False, True) for q in tempos(pattern)]
     for k, (q, ahead) in enumerate(options):
-        trial = Trial(build(q, min(seconds, REHEARSAL), ahead), f"rehearsing tempo {k + 1} of {len(options)}")
+        trial = Trial(build(q, ahead), f"rehearsing tempo {k + 1} of {len(options)}")
         yield trial
         miss = trial.first_miss()
         tried.append({"beat": q.beat, "dwell": q.dwell, "first_miss": miss, **(AHEAD if ahead else {})})
@@ -67,11 +72,21 @@ def rehearse(build, pattern, seconds):
 
 
 class Trial:
-    """One tempo rehearsed, run in steps by whoever drives the rehearsal; its trace is not kept. A failed
-    simulation ends the trial, at the time it failed, instead of the bake."""
+    """One tempo rehearsed, run in steps by whoever drives the rehearsal; it stops at its first miss. A
+    failed simulation ends the trial, at the time it failed, instead of the bake.
+
+    Its run records at RATE unless the driver asks for the bake's own trace rate and frames first
+    (`record_as`); then a trial that kept every ball to the end is the bake (`as_bake`)."""
 
     def __init__(self, scn, label):
-        self.runner, self.label, self.failed_at, self.finished = Runner(scn, RATE), label, None, False
+        self.scn, self.label = scn, label
+        self.runner, self.recorded = None, None
+        self.failed_at, self.finished, self._seen = None, False, 0
+
+    def record_as(self, trace_rate, frame_times):
+        """Record as the bake records, so that this trial can be the bake; before it starts."""
+        assert self.runner is None, "a trial records as it started"
+        self.recorded = (trace_rate, frame_times)
 
     @property
     def done(self):
@@ -79,20 +94,35 @@ class Trial:
 
     @property
     def fraction(self):
-        return 1.0 if self.finished else self.runner.fraction
+        return 1.0 if self.finished else (self.runner.fraction if self.runner else 0.0)
 
     def advance(self, events=None):
-        """Run up to `events` more events (all when None); return the fraction done."""
+        """Run up to `events` more events (all when None), looking for a miss every CHECK_EVENTS; return
+        the fraction done."""
         if self.finished:
             return 1.0
+        if self.runner is None:
+            self.runner = Runner(self.scn, *(self.recorded or (RATE,)))
+        left = events
         try:
-            self.runner.advance(events)
+            while not self.runner.done and (left is None or left > 0):
+                chunk = CHECK_EVENTS if left is None else min(left, CHECK_EVENTS)
+                self.runner.advance(chunk)
+                left = None if left is None else left - chunk
+                if self._missed():
+                    self.finished = True
+                    return self.fraction
             if self.runner.done:
                 self.runner.result()   # the full run's last check: no non-finite state
                 self.finished = True
         except SimulationError:
-            self.failed_at, self.finished = float(self.runner.scn.data.time), True
+            self.failed_at, self.finished = float(self.scn.data.time), True
         return self.fraction
+
+    def _missed(self):
+        events = self.scn.controller.events
+        new, self._seen = events[self._seen:], len(events)
+        return any(e["kind"] in MISSES for e in new)
 
     def first_miss(self):
         """When the trial first dropped a ball or had two meet, or failed outright; None if never."""
@@ -100,5 +130,19 @@ class Trial:
             self.advance()
         if self.failed_at is not None:
             return self.failed_at
-        misses = [e["t"] for e in self.runner.scn.controller.events if e["kind"] in MISSES]
+        misses = [e["t"] for e in self.scn.controller.events if e["kind"] in MISSES]
         return min(misses) if misses else None
+
+    def as_bake(self, scn):
+        """This trial's Runner, run to its end, as the bake of `scn`: where it recorded as the bake records,
+        kept every ball to the end, and was built as `scn` is (the same parameters, and the same meta but
+        the rehearsal's, which `scn` carries and the result takes); else None."""
+        if self.recorded is None or self.runner is None or not self.runner.done or self.first_miss() is not None:
+            return None
+        own, other = self.scn, scn
+        rest = lambda meta: {k: v for k, v in meta.items() if k != "rehearsal"}
+        if (own.task, own.params, own.seed, own.seconds) != (other.task, other.params, other.seed, other.seconds) \
+                or rest(own.extra_meta) != rest(other.extra_meta):
+            return None
+        own.extra_meta = other.extra_meta
+        return self.runner

@@ -211,6 +211,22 @@ def test_where_no_tempo_keeps_every_ball_the_rehearsal_tries_them_with_the_feed_
     assert "with the feed-forward ahead" in summary
 
 
+def test_where_neither_feed_forward_keeps_every_ball_the_rehearsal_tries_40_ms_slower():
+    """17 drops a ball within 5 s at each of its four tempos with either feed-forward, and 40 ms slower
+    with the feed-forward of the tick's start; 40 ms slower with it ahead keeps every ball, and is the
+    bake."""
+    from active_motion.controllers import tasks
+
+    result = tasks.runner(juggle, juggle.Settings(seconds=10.0, pattern="17").resolved(), 200.0).run()
+    tried = result.meta["rehearsal"]
+    assert len(tried) == 10 and all(q["first_miss"] < 5.0 for q in tried[:-1])
+    own, last = tried[0], tried[-1]
+    assert (last["beat"], last["dwell"]) == (pytest.approx(own["beat"] + 0.04), pytest.approx(own["dwell"] + 0.04))
+    assert last["first_miss"] is None and last["feed_forward"] == "ahead" == result.meta["feed_forward"]
+    assert result.meta["pattern_timing"][0]["beat"] == pytest.approx(last["beat"])
+    assert not kinds(result, "drop") and not kinds(result, "collision")
+
+
 def test_the_feed_forward_ahead_follows_a_fast_push_closer():
     """At the tick's end the torque is formed for the state the arm reaches there: at the release of 441's
     4s the palm is nearer its planned velocity than with the torque of the tick's start (across, 0.084 m/s
@@ -273,7 +289,8 @@ def test_a_rehearsal_runs_in_steps_with_its_progress_and_picks_the_same_tempo():
         staged.advance(50)
         seen.append((staged.stage, staged.fraction))
     stages = list(dict.fromkeys(stage for stage, _ in seen))
-    # three tempos at the feed-forward of the tick's start, then the same three ahead: 6 tries at most
+    # three tempos at the feed-forward of the tick's start, then the same three ahead (its timing refuses the
+    # third round's 40 ms slower): 6 tries at most
     assert stages == ["rehearsing tempo 1 of 6", "rehearsing tempo 2 of 6", "simulating"]
     # the first try's progress is of the clip; it stops soon after its miss at 3.18 s (0.64 of the clip: a
     # drop is seen as the ball nears the floor), not at the clip's end
@@ -292,7 +309,7 @@ def test_the_command_line_shows_the_rehearsal_before_the_simulation(tmp_path):
     r = run_cli("bake", "juggle", "--seconds", "1", "--trace", tmp_path / "t.npz")
     assert r.returncode == 0, r.stderr
     lines = r.stderr.splitlines()
-    rehearsing = [k for k, line in enumerate(lines) if line.startswith("rehearsing tempo 1 of 8: ")]
+    rehearsing = [k for k, line in enumerate(lines) if line.startswith("rehearsing tempo 1 of 10: ")]
     simulating = [k for k, line in enumerate(lines) if line.startswith("simulating: ")]
     assert rehearsing and simulating and max(rehearsing) < min(simulating)
 

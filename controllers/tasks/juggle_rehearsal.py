@@ -2,25 +2,26 @@
 
 The paper's juggler juggles at the timing it is given. Here, where the user gives neither a dwell nor a
 flight, the pattern's default timing (juggle_patterns.resolve) is where the juggler starts, not a promise:
-it juggles the clip at it and, if a ball drops or two meet in the air, stops there and juggles it at each
-of TEMPOS in turn (the beat and the dwell moved together, so the empty hand's time moves by the same), and
-the bake juggles the first tempo that kept every ball to the clip's end. Where none did, it tries them
-again with the arms' feed-forward formed ahead, at the tick's end
-(juggle_control.JuggleController._feed_forward_ahead), and failing that the bake juggles the try that kept
-them longest. A rehearsal is the bake's own deterministic simulation, so the same inputs and seed choose
-the same tempo; the try that kept every ball is the bake itself, which the operator and the command line
-keep instead of simulating it again (Trial.as_bake). The trials are runs in their own right (Trial,
-yielded by `rehearse`): the operator and the command line make them in steps (staged.Staged), so the
-status bar and stderr show them and Esc stops them like the bake.
+it juggles the clip at it and, if a ball drops or two meet in the air, stops there and juggles it at each of
+TEMPOS in turn (the beat and the dwell moved together, so the empty hand's time moves by the same), and the
+bake juggles the first tempo that kept every ball to the clip's end. Where none did, it tries them again
+with the arms' feed-forward formed ahead, at the tick's end
+(juggle_control.JuggleController._feed_forward_ahead), then at SLOWER with either feed-forward, and failing
+that the bake juggles the try that kept them longest. A rehearsal is the bake's own deterministic
+simulation, so the same inputs and seed choose the same tempo; the try that kept every ball is the bake
+itself, which the operator and the command line keep instead of simulating it again (Trial.as_bake). The
+trials are runs in their own right (Trial, yielded by `rehearse`): the operator and the command line make
+them in steps (staged.Staged), so the status bar and stderr show them and Esc stops them like the bake.
 
 Measured on every siteswap of up to four throws (383, 30 s, 1.75 m): 188 keep every ball at the default
 tempo, 230 with the tempos (744, 753 and 447 among the 42 more; of those with a 7, 42 of 163 instead of 21),
 261 with the second round too (615 and 6451 among the 31 more; at 1.65 m, 132, 193 and 244), each try
 covering the clip's first 10 s, and 276 with each covering the whole clip (1227, 267 and 7702 among the 15
-more, each kept through 10 s by a tempo that dropped a ball later; at 1.65 m, 268, 552 among the 24 more);
-none that kept them before stops. Each tempo tried alone, 20 ms faster gained 28, 20 ms slower 8 and 40 ms
-faster 30, overlapping. The named patterns, and every pattern that one of the tempos keeps through the clip,
-juggle exactly as before: the feed-forward ahead is tried only after them all.
+more, each kept through 10 s by a tempo that dropped a ball later; at 1.65 m, 268, 552 among the 24 more),
+and 285 with the third round, 40 ms slower (17, 71, 1623 and 5313 and their rotations; at 1.65 m, 272); none
+that kept them before stops. Each tempo tried alone, 20 ms faster gained 28, 20 ms slower 8 and 40 ms faster
+30, overlapping. The named patterns, and every pattern that one of the tempos keeps through the clip, juggle
+exactly as before: the feed-forward ahead is tried only after them all, and 40 ms slower after both.
 """
 from dataclasses import replace
 
@@ -29,17 +30,21 @@ from ..sim import Runner
 from . import juggle_patterns as jp
 
 TEMPOS = (0.0, -0.02, 0.02, -0.04)   # s added to the default beat and dwell, in the order tried
+#: s added in the third round, after TEMPOS at both feed-forwards: 40 ms slower kept 17, 71, 1623 (and its
+#: rotations) and 5313, where 60 and 80 ms faster kept none
+SLOWER = (0.04,)
 RATE = 10.0                  # Hz: the trace of a try made in one go (staged.drive), which nobody keeps
 MISSES = ("drop", "collision")
-AHEAD = {"feed_forward": "ahead"}   # what marks a try of the second round in `tried`
+AHEAD = {"feed_forward": "ahead"}   # what marks a try with the feed-forward ahead in `tried`
 #: events of a try between two looks for its first miss (a try stops there: what follows is not needed)
 CHECK_EVENTS = 100
 
 
-def tempos(p):
-    """Pattern p at each of TEMPOS that Shannon's theorem and the hands' time allow (p itself first)."""
+def tempos(p, steps=TEMPOS):
+    """Pattern p at each of `steps` that Shannon's theorem and the hands' time allow (TEMPOS: p itself
+    first)."""
     out = []
-    for step in TEMPOS:
+    for step in steps:
         q = replace(p, beat=round(p.beat + step, 4), dwell=round(p.dwell + step, 4)) if step else p
         try:
             jp.check_timing(q, "--pattern")
@@ -58,7 +63,7 @@ def rehearse(build, pattern):
     and the time of its first drop or collision (None: it kept every ball), and `"feed_forward": "ahead"`
     for a try of the second round."""
     tried, best, best_miss = [], (pattern, False), -1.0
-    options = [(q, ahead) for ahead in (False, True) for q in tempos(pattern)]
+    options = [(q, ahead) for steps in (TEMPOS, SLOWER) for ahead in (False, True) for q in tempos(pattern, steps)]
     for k, (q, ahead) in enumerate(options):
         trial = Trial(build(q, ahead), f"rehearsing tempo {k + 1} of {len(options)}")
         yield trial

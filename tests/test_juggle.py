@@ -3,6 +3,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from active_motion.controllers import tasks
 from active_motion.controllers.errors import InputError
 from active_motion.controllers.sim import simulate
 from active_motion.controllers.tasks import juggle, juggle_hand as jh, juggle_model, juggle_patterns as jp
@@ -184,8 +185,6 @@ def test_a_try_that_drops_a_ball_late_in_the_clip_is_not_the_bake():
     """Each try covers the whole clip: 1227 juggled 20 ms faster keeps every ball for 10 s and drops one
     at 10.04 s (a rehearsal of the first 10 s took that tempo); the rehearsal goes on, and 40 ms faster
     keeps every ball to the end of the 12 s clip, the bake kept from the rehearsal."""
-    from active_motion.controllers import tasks
-
     result = tasks.runner(juggle, juggle.Settings(seconds=12.0, pattern="1227").resolved(), 200.0).run()
     tried = result.meta["rehearsal"]
     assert [q["first_miss"] is None for q in tried] == [False, False, False, True]
@@ -215,8 +214,6 @@ def test_where_neither_feed_forward_keeps_every_ball_the_rehearsal_tries_40_ms_s
     """17 drops a ball within 5 s at each of its four tempos with either feed-forward, and 40 ms slower
     with the feed-forward of the tick's start; 40 ms slower with it ahead keeps every ball, and is the
     bake."""
-    from active_motion.controllers import tasks
-
     result = tasks.runner(juggle, juggle.Settings(seconds=10.0, pattern="17").resolved(), 200.0).run()
     tried = result.meta["rehearsal"]
     assert len(tried) == 10 and all(q["first_miss"] < 5.0 for q in tried[:-1])
@@ -277,7 +274,6 @@ def test_a_rehearsal_runs_in_steps_with_its_progress_and_picks_the_same_tempo():
     """The operator and the command line run the rehearsal in steps (staged.Staged), so the status bar and
     stderr show it and Esc stops it: each try covers the clip, stops at its first miss, and the one that
     kept every ball is kept as the bake, which is the one juggle.scenario makes in one go, bit for bit."""
-    from active_motion.controllers import tasks
     from active_motion.controllers.staged import Staged
 
     s = juggle.Settings(seconds=5.0, pattern="744").resolved()   # its default tempo drops a ball at 3.2 s

@@ -61,7 +61,7 @@ def rehearse(build, pattern):
 
     `build(p, ahead)` makes the Scenario of the clip with pattern p. `tried` lists, per try, its beat, dwell
     and the time of its first drop or collision (None: it kept every ball), and `"feed_forward": "ahead"`
-    for a try of the second round."""
+    for a try with the feed-forward ahead."""
     tried, best, best_miss = [], (pattern, False), -1.0
     options = [(q, ahead) for steps in (TEMPOS, SLOWER) for ahead in (False, True) for q in tempos(pattern, steps)]
     for k, (q, ahead) in enumerate(options):
@@ -90,7 +90,7 @@ class Trial:
 
     def record_as(self, trace_rate, frame_times):
         """Record as the bake records, so that this trial can be the bake; before it starts."""
-        assert self.runner is None, "a trial records as it started"
+        assert self.runner is None, "record_as comes before the trial's first advance"
         self.recorded = (trace_rate, frame_times)
 
     @property
@@ -145,9 +145,13 @@ class Trial:
         if self.recorded is None or self.runner is None or not self.runner.done or self.first_miss() is not None:
             return None
         own, other = self.scn, scn
-        rest = lambda meta: {k: v for k, v in meta.items() if k != "rehearsal"}
         if (own.task, own.params, own.seed, own.seconds) != (other.task, other.params, other.seed, other.seconds) \
-                or rest(own.extra_meta) != rest(other.extra_meta):
+                or _but_rehearsal(own.extra_meta) != _but_rehearsal(other.extra_meta):
             return None
         own.extra_meta = other.extra_meta
         return self.runner
+
+
+def _but_rehearsal(meta):
+    """A scenario's meta without what its rehearsal tried."""
+    return {k: v for k, v in meta.items() if k != "rehearsal"}

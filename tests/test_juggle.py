@@ -3,7 +3,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from active_motion.controllers import tasks
+from active_motion.controllers import sim, tasks
 from active_motion.controllers.errors import InputError
 from active_motion.controllers.sim import simulate
 from active_motion.controllers.tasks import juggle, juggle_hand as jh, juggle_model, juggle_patterns as jp
@@ -211,15 +211,15 @@ def test_where_no_tempo_keeps_every_ball_the_rehearsal_tries_them_with_the_feed_
 
 
 def test_where_neither_feed_forward_keeps_every_ball_the_rehearsal_tries_40_ms_slower():
-    """17 drops a ball within 5 s at each of its four tempos with either feed-forward, and 40 ms slower
-    with the feed-forward of the tick's start; 40 ms slower with it ahead keeps every ball, and is the
-    bake."""
-    result = tasks.runner(juggle, juggle.Settings(seconds=10.0, pattern="17").resolved(), 200.0).run()
+    """1344 drops a ball within 3 s at each of its four tempos with either feed-forward; 40 ms slower, with
+    the feed-forward of the tick's start, it keeps every ball, and that try is the bake."""
+    result = tasks.runner(juggle, juggle.Settings(seconds=10.0, pattern="1344").resolved(), 200.0).run()
     tried = result.meta["rehearsal"]
-    assert len(tried) == 10 and all(q["first_miss"] < 5.0 for q in tried[:-1])
+    assert len(tried) == 9 and all(q["first_miss"] < 3.0 for q in tried[:-1])
+    assert sum(q.get("feed_forward") == "ahead" for q in tried[:-1]) == 4
     own, last = tried[0], tried[-1]
     assert (last["beat"], last["dwell"]) == (pytest.approx(own["beat"] + 0.04), pytest.approx(own["dwell"] + 0.04))
-    assert last["first_miss"] is None and last["feed_forward"] == "ahead" == result.meta["feed_forward"]
+    assert last["first_miss"] is None and "feed_forward" not in last and result.meta["feed_forward"] == "start"
     assert result.meta["pattern_timing"][0]["beat"] == pytest.approx(last["beat"])
     assert not kinds(result, "drop") and not kinds(result, "collision")
 
@@ -634,3 +634,27 @@ def test_the_balls_in_the_air_at_the_start_are_placed_clear_of_each_other():
     assert max(abs(x - jp.X_HANDS) for x, _, _ in lands) > 2 * juggle.BALL_RADIUS - 1e-6    # a moved catch
     result = simulate(scn)
     assert not kinds(result, "collision") and not kinds(result, "drop")
+
+
+def test_a_short_carry_turns_up_no_lower_than_the_bent_arm_reaches():
+    """In 741 the right hand throws a 7 0.16 s after it catches a 1. The steady scoop turned up 8 cm under
+    where the bent arm reaches (juggle_ik.lowest); there the wrist fell short of its target, the palm swung
+    4 cm back toward the shoulder in 30 ms, and the ball rolled out of the cup and left 4.6 m/s too slow.
+    Turning up no lower than that, the palm keeps to its path and the 7 leaves near its planned velocity."""
+    s = juggle.Settings(seconds=1.0, pattern="741").resolved()
+    scn = juggle._build(s, [(jp.resolve("741"), s.seconds)])
+    ctrl, thrown, sevens = scn.controller, scn.controller.thrown, []
+
+    def log(side, ball, slot, release, t):
+        if slot.value == 7:
+            sevens.append((t, ball, release[1].copy()))
+        return thrown(side, ball, slot, release, t)
+    ctrl.thrown = log
+    runner, d = sim.Runner(scn, 200.0), scn.data
+    while not runner.done and not (sevens and d.time >= sevens[0][0] + 0.05):
+        runner.advance(1)
+    assert sevens, "741 threw no 7 in its first second"
+    t_release, ball, planned = sevens[0]
+    assert ctrl.rec.holder[ball] == -1
+    flying = d.qvel[ctrl.ball_dof[3 * ball:3 * ball + 3]] + np.array([0.0, 0.0, G]) * (d.time - t_release)
+    assert np.linalg.norm(flying - planned) < 1.0

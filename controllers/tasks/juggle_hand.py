@@ -54,6 +54,12 @@ RELEASE_Z = (0.95, 1.35)
 #: Measured, 40 s at eight juggler heights (1.65-1.85 m): 633 kept every ball at 6 (none before), 5-ball
 #: patterns did no better pushing harder (51414 and 55550 at 6 instead of 8 with a 1 cm threshold)
 CAPPED_RISE = 0.15
+#: m: how far under where the bent arm reaches (juggle_ik.lowest) a steady scoop may turn up: there the soft
+#: reach (juggle_ik.REACH_SOFT) leaves the wrist 2.5 mm short of its target, 8 cm under it 5 cm short, and the
+#: palm, pulled in toward the shoulder, swings sideways under the ball (Hand._bottom_of_scoop). Measured, 30 s
+#: at 1.75 m, of the 358 siteswaps of up to four throws that repeat no shorter one: 271 keep every ball with
+#: 2 cm (261 before; 11 more, 4174 lost), 269 with none (73, 615 and 714 lost)
+REACH_DIP = 0.02
 MIN_PUSH = 0.06       # s: the shortest push up to a capped release
 LINE_UP = 0.05        # s before the catch the hand is under the ball's line, moving with it across
 VIA_ABOVE = 0.15      # m: a hand this far above the catch point of a pass gets under it first
@@ -350,7 +356,9 @@ class Hand:
         no lower than the bent arm reaches: 744's was planned 10 cm under it (0.88 m against 0.98), the arm
         hung straight, and the push up from there swung the palm 0.3-0.5 m/s forward and back. Kept above
         it, 40 s at eight juggler heights (1.65-1.85 m): 4633 keeps every ball at 8 (6 before), 5623 at 7
-        (4), 73 at 5 (3), 753 at 3 (1)."""
+        (4), 73 at 5 (3), 753 at 3 (1). A steady scoop turns up no more than REACH_DIP under that: in 741 a 7
+        thrown 0.16 s after its hand caught a 1 was to turn up 8 cm under it, the wrist fell short, the palm
+        swung 4 cm back in 30 ms, and the ball rolled out of the cup and left 4.6 m/s too slow."""
         pr, vr, ar = self.release
         dwell = t1 - t0
         t_dec, fall, rise = _scoop(dwell, v0, vr)
@@ -362,8 +370,10 @@ class Hand:
             t_dec, z, push = _capped_scoop(dwell, p0[2], pr[2], down, up)
         across = Quintic(t0, t1, p0, v0, np.array([0.0, 0.0, a0[2]]), pr, vr, ar)
         p, v, a = across.state(t0 + t_dec)
-        if capped:   # no lower than the bent arm reaches (juggle_ik.lowest), where the hard push starts well
-            z = max(z, ik.lowest(self.ctrl.geo, p[0], p[1], self.side))
+        # no lower than the bent arm reaches (juggle_ik.lowest), where a capped release's hard push starts well;
+        # a steady one, no more than REACH_DIP under it
+        reach = ik.lowest(self.ctrl.geo, p[0], p[1], self.side)
+        z = max(z, reach if capped else reach - REACH_DIP)
         p[2], v[2], a[2] = z, 0.0, push
         return t0 + t_dec, (p, v, a)
 

@@ -31,7 +31,8 @@ from . import juggle_patterns as jp
 
 TEMPOS = (0.0, -0.02, 0.02, -0.04)   # s added to the default beat and dwell, in the order tried
 #: s added in the third round, after TEMPOS at both feed-forwards: 40 ms slower kept 17, 71, 1623 (and its
-#: rotations) and 5313, where 60 and 80 ms faster kept none
+#: rotations) and 5313, where 60 and 80 ms faster kept none (since the scoop turns up within the arm's reach,
+#: juggle_hand.REACH_DIP, those keep their balls in the first two rounds, and 1344 and 3441 in this one)
 SLOWER = (0.04,)
 RATE = 10.0                  # Hz: the trace of a try made in one go (staged.drive), which nobody keeps
 MISSES = ("drop", "collision")

@@ -636,11 +636,12 @@ def test_the_balls_in_the_air_at_the_start_are_placed_clear_of_each_other():
     assert not kinds(result, "collision") and not kinds(result, "drop")
 
 
-def test_a_short_carry_turns_up_no_lower_than_the_bent_arm_reaches():
+def test_a_short_carry_turns_up_within_the_bent_arms_reach():
     """In 741 the right hand throws a 7 0.16 s after it catches a 1. The steady scoop turned up 8 cm under
     where the bent arm reaches (juggle_ik.lowest); there the wrist fell short of its target, the palm swung
     4 cm back toward the shoulder in 30 ms, and the ball rolled out of the cup and left 4.6 m/s too slow.
-    Turning up no lower than that, the palm keeps to its path and the 7 leaves near its planned velocity."""
+    Turning up no more than juggle_hand.REACH_DIP under it, the palm keeps to its path and the 7 leaves near
+    its planned velocity."""
     s = juggle.Settings(seconds=1.0, pattern="741").resolved()
     scn = juggle._build(s, [(jp.resolve("741"), s.seconds)])
     ctrl, thrown, sevens = scn.controller, scn.controller.thrown, []

@@ -287,14 +287,15 @@ def test_a_rehearsal_runs_in_steps_with_its_progress_and_picks_the_same_tempo():
     stages = list(dict.fromkeys(stage for stage, _ in seen))
     # three tempos at the feed-forward of the tick's start, then the same three ahead (its timing refuses the
     # third round's 40 ms slower): 6 tries at most
-    assert stages == ["rehearsing tempo 1 of 6", "rehearsing tempo 2 of 6", "simulating"]
+    # (20 ms faster drops a ball at 3.9 s, 40 ms faster keeps them)
+    assert stages == ["rehearsing tempo 1 of 6", "rehearsing tempo 2 of 6", "rehearsing tempo 3 of 6", "simulating"]
     # the first try's progress is of the clip; it stops soon after its miss at 3.18 s (0.64 of the clip: a
     # drop is seen as the ball nears the floor), not at the clip's end
     first = [f for stage, f in seen if stage == "rehearsing tempo 1 of 6"]
     assert 0.0 < first[0] < 0.5 < first[-1] < 0.8
-    assert seen.index(("simulating", 1.0)) == len(seen) - 1   # the second try was the bake: nothing run again
+    assert seen.index(("simulating", 1.0)) == len(seen) - 1   # the third try was the bake: nothing run again
     steps = staged.result()
-    assert steps.meta["rehearsal"] == whole.meta["rehearsal"] and len(whole.meta["rehearsal"]) == 2
+    assert steps.meta["rehearsal"] == whole.meta["rehearsal"] and len(whole.meta["rehearsal"]) == 3
     a, b = whole.trace.arrays(), steps.trace.arrays()
     assert all(np.array_equal(a[k], b[k]) for k in a) and steps.events == whole.events
     users = tasks.runner(juggle, juggle.Settings(seconds=1.0, pattern="744", dwell=0.26, flight=1.04).resolved())
@@ -579,6 +580,17 @@ def test_a_switch_keeps_every_ball_where_a_throw_would_meet_a_ball_in_the_air_he
     result = simulate(juggle.scenario(juggle.Settings(schedule="531:4,441:4")))
     assert len(kinds(result, "transition")) == 1
     assert not kinds(result, "drop") and not kinds(result, "collision")
+
+
+def test_collision_avoidance_finds_a_ball_that_would_cross_between_two_samples():
+    """663's first 6, thrown at 0.51 s, rose into a falling 3 70 ms later, between two of the 30 points of its
+    flight (45 ms apart) where a steady pattern's avoidance looked for the others, and struck it. Each pair's
+    exact closest approach, at every throw, moves that throw instead (juggle_control._ball_gap)."""
+    result = simulate(juggle.scenario(juggle.Settings(seconds=1.5, pattern="663", dwell=0.26, flight=1.04)))
+    first = kinds(result, "throw")[0]
+    assert first["t"] == pytest.approx(0.51)
+    assert [e for e in kinds(result, "avoid") if e["ball"] == first["ball"] and e["t"] == pytest.approx(first["t"])]
+    assert not kinds(result, "collision") and not kinds(result, "drop")
 
 
 def test_just_after_a_switch_collision_avoidance_reads_the_balls_where_they_fly():

@@ -41,16 +41,13 @@ AVOID_SHIFTS = (2, -2, 3, -3)
 #: predicted clearance, and it struck the arriving 3 (forward it passes 1.8 cm clear)
 AVOID_TIE = 0.01
 #: s after a switch in which collision avoidance reads the balls in the air from their fitted flights (seen)
-#: instead of their plans, and finds each pair's exact closest approach instead of sampling the new flight.
-#: The throws about a switch come from carries the new pattern's timing was not made for (a pass caught and
-#: thrown on 0.19 s later), and a plan was 5 cm off by the next throw (441 into the fountain: a 4 predicted
-#: 2 cm clear struck the falling 4); and a 4 rising into a 5 falling head on at 7 m/s passed between the
-#: samples (531 into 441). In a steady pattern the plans and the samples repeat each cycle, and with them the
-#: shifts chosen, which is what its cycles were made with: from the fitted flights, 73's 7s went forward,
-#: back, forward, and 193 of 358 siteswaps kept every ball instead of 208; at the exact approach, 212 did,
-#: but 139 instead of 153 at --variation 1. 1 s keeps two switches fewer (of 56) than 2 and 3 s
+#: instead of their plans. The throws about a switch come from carries the new pattern's timing was not made
+#: for (a pass caught and thrown on 0.19 s later), and a plan was 5 cm off by the next throw (441 into the
+#: fountain: a 4 predicted 2 cm clear struck the falling 4). In a steady pattern the plans repeat each cycle,
+#: and with them the shifts chosen, which is what its cycles were made with: from the fitted flights, 73's 7s
+#: went forward, back, forward, and 193 of 358 siteswaps kept every ball instead of 208. 1 s keeps two
+#: switches fewer (of 56) than 2 and 3 s
 SWITCH_SETTLE = 2.0
-STEADY_SAMPLES = 30   # points of the new ball's flight where a steady pattern's avoidance looks for the others
 #: m between the palm's centre (its seat) and any ball in the air while the palm follows a throw: the cup's
 #: lips reach 5 cm out, a ball's surface 3.5 cm in
 HAND_CLEAR = 0.09
@@ -340,7 +337,7 @@ class JuggleController:
 
         def clearance(shift):
             state = release if not shift else self.release_state(side, slot, release[0], shift, t0, rested)
-            return self._clearance(state, slot.value, t0, span, others, exact=settling)
+            return self._clearance(state, slot.value, t0, span, others)
 
         if min(clearance(0.0)) >= 0.0:
             return 0.0
@@ -356,7 +353,7 @@ class JuggleController:
         best = max(c[0] for c in scores)
         return next(x for x, c in zip(tries, scores) if c[0] >= best - AVOID_TIE)
 
-    def _clearance(self, release, value, t0, span, others, exact):
+    def _clearance(self, release, value, t0, span, others):
         """(ball, palm) margins: how far beyond two radii and CLEAR the new ball's flight (`span` s, to its
         catch) comes to each other ball in the air before that one's catch (_ball_gap), and beyond
         HAND_CLEAR the palm's follow after it (negative: too close)."""
@@ -365,26 +362,32 @@ class JuggleController:
         palm = follow_path(t0, release, value).at(t0 + FOLLOW_TAUS) + lift
         ball_gap = hand_gap = np.inf
         for (t_ref, p, v), due in others:
-            ball_gap = min(ball_gap, self._ball_gap((t0, start, release[1]), span, (t_ref, p, v), due, exact))
+            ball_gap = min(ball_gap, self._ball_gap((t0, start, release[1]), span, (t_ref, p, v), due))
             live = t0 + FOLLOW_TAUS < due
             if live.any():
                 gap = np.linalg.norm(palm - flight(p, v, t0 + FOLLOW_TAUS - t_ref, self.step_dt), axis=1)
                 hand_gap = min(hand_gap, gap[live].min())
         return ball_gap - 2 * BALL_RADIUS - CLEAR, hand_gap - HAND_CLEAR
 
-    def _ball_gap(self, new, span, other, due, exact):
-        """The least distance between the new ball's flight `new` (t0, position, velocity; `span` s long) and
-        the flight `other` (t, position, velocity) before its catch at `due`: `exact`, the closest approach,
-        else the least at STEADY_SAMPLES points of the new flight (inf where `other` is caught first)."""
+    def _ball_gap(self, new, span, other, due):
+        """The closest approach of the new ball's flight `new` (t0, position, velocity; `span` s long) to the
+        flight `other` (t, position, velocity) before its catch at `due` (inf where `other` is caught first).
+
+        Exact, every throw (closest_approach): sampled at 30 points of the new flight, as a steady pattern's
+        avoidance was, it missed balls that crossed between two samples. 663's first 6, thrown at 0.51 s,
+        struck a falling 3 70 ms later, between samples 45 ms apart: each of its rehearsal's ten tries lost
+        a ball within 2.6 s, six within 0.65 s. Measured on the 358 siteswaps of up to four throws that
+        repeat no shorter one (30 s, with the rehearsal): at 1.75 m 273 keep every ball instead of 271 (663,
+        1245 and the rotations of 0457 and 4457 among the 13 more; 2675, 5357, 615 and 714 and their
+        rotations among the 11 fewer); at 1.65 m 258 instead of 253 (14 more; 744, 447 and 474 among the 9
+        fewer); at --variation 1 (seed 1) 244 instead of 220 (34 more; 10 fewer: 06, 46, 62, 423, 0646, 6662
+        and their rotations). The cascade, shower, fountain, 441, 531 and the issue's schedule juggle as before,
+        bit for bit."""
         (t0, p0, v0), (t_ref, p, v), dt = new, other, self.step_dt
         if due <= t0:
             return np.inf
-        if exact:
-            apart = flight(p0, v0, UNIT_TAUS, dt) - flight(p, v, t0 + UNIT_TAUS - t_ref, dt)
-            return closest_approach(apart[0], apart[1] - apart[0], min(span, due - t0))
-        taus = np.linspace(0.0, span, STEADY_SAMPLES)
-        gap = np.linalg.norm(flight(p0, v0, taus, dt) - flight(p, v, t0 + taus - t_ref, dt), axis=1)
-        return float(gap[t0 + taus < due].min())
+        apart = flight(p0, v0, UNIT_TAUS, dt) - flight(p, v, t0 + UNIT_TAUS - t_ref, dt)
+        return closest_approach(apart[0], apart[1] - apart[0], min(span, due - t0))
 
     def thrown(self, side, ball, slot, release, t):
         lift = np.array([0.0, 0.0, SEAT])

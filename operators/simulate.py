@@ -136,7 +136,7 @@ class SimulateTask:
             context.workspace.status_text_set(f"{self._stage(fraction)} (Esc to cancel)")
 
     def _stage(self, fraction):
-        """What the status bar says runs: "Simulating juggle: 40%", or "Juggle: rehearsing tempo 1 of 10: 40%"
+        """What the status bar says runs: "Simulating juggle: 40%", or "Juggle: rehearsing tempo 1 of 20: 40%"
         while the juggler tries its tempo (staged.Staged): the try that keeps every ball is the bake."""
         stage = getattr(self.runner, "stage", "simulating")
         if stage == "simulating":

@@ -286,12 +286,12 @@ def test_a_rehearsal_runs_in_steps_with_its_progress_and_picks_the_same_tempo():
         seen.append((staged.stage, staged.fraction))
     stages = list(dict.fromkeys(stage for stage, _ in seen))
     # three tempos at the feed-forward of the tick's start, then the same three ahead (its timing refuses the
-    # third round's 40 ms slower): 6 tries at most
+    # third round's 40 ms slower), then those six with collision avoidance early: 12 tries at most
     # (20 ms faster drops a ball at 3.9 s, 40 ms faster keeps them)
-    assert stages == ["rehearsing tempo 1 of 6", "rehearsing tempo 2 of 6", "rehearsing tempo 3 of 6", "simulating"]
+    assert stages == ["rehearsing tempo 1 of 12", "rehearsing tempo 2 of 12", "rehearsing tempo 3 of 12", "simulating"]
     # the first try's progress is of the clip; it stops soon after its miss at 3.18 s (0.64 of the clip: a
     # drop is seen as the ball nears the floor), not at the clip's end
-    first = [f for stage, f in seen if stage == "rehearsing tempo 1 of 6"]
+    first = [f for stage, f in seen if stage == "rehearsing tempo 1 of 12"]
     assert 0.0 < first[0] < 0.5 < first[-1] < 0.8
     assert seen.index(("simulating", 1.0)) == len(seen) - 1   # the third try was the bake: nothing run again
     steps = staged.result()
@@ -306,7 +306,7 @@ def test_the_command_line_shows_the_rehearsal_before_the_simulation(tmp_path):
     r = run_cli("bake", "juggle", "--seconds", "1", "--trace", tmp_path / "t.npz")
     assert r.returncode == 0, r.stderr
     lines = r.stderr.splitlines()
-    rehearsing = [k for k, line in enumerate(lines) if line.startswith("rehearsing tempo 1 of 10: ")]
+    rehearsing = [k for k, line in enumerate(lines) if line.startswith("rehearsing tempo 1 of 20: ")]
     simulating = [k for k, line in enumerate(lines) if line.startswith("simulating: ")]
     assert rehearsing and simulating and max(rehearsing) < min(simulating)
 
@@ -591,6 +591,52 @@ def test_collision_avoidance_finds_a_ball_that_would_cross_between_two_samples()
     assert first["t"] == pytest.approx(0.51)
     assert [e for e in kinds(result, "avoid") if e["ball"] == first["ball"] and e["t"] == pytest.approx(first["t"])]
     assert not kinds(result, "collision") and not kinds(result, "drop")
+
+
+def test_collision_avoidance_as_the_carry_is_planned_gives_the_move_the_whole_carry():
+    """615's first 6 (its default tempo, beat 0.27 s) clears a ball in the air only three radii forward.
+    Moved at its push, it leaves 0.36 m/s off its line along x; moved as its carry is planned (the
+    rehearsal's fourth round, juggle_hand.Hand._avoid_early), 0.11 m/s."""
+    s = juggle.Settings(seconds=0.6, pattern="615").resolved()
+    off = {}
+    for early in (False, True):
+        scn = juggle._build(s, [(jp.resolve("615"), s.seconds)], avoid_early=early)
+        assert scn.controller.avoid_early is early and scn.extra_meta["avoidance"] == ("carry" if early else "push")
+        off[early] = _first_release_off(scn, 6)
+    assert abs(off[True][0]) < 0.15 and abs(off[False][0]) > 0.3
+    assert np.linalg.norm(off[True]) < 0.5 * np.linalg.norm(off[False])
+
+
+def _first_release_off(scn, value):
+    """Run `scn`; the first throw of `value`'s velocity 40 ms after its release, gravity's part taken out,
+    less the velocity planned for it (m/s, x y z)."""
+    ctrl, thrown, first = scn.controller, scn.controller.thrown, []
+
+    def log(side, ball, slot, release, t):
+        if slot.value == value and not first:
+            first.append((ball, t, np.array(release[1])))
+        return thrown(side, ball, slot, release, t)
+    ctrl.thrown = log
+    a = simulate(scn).trace.arrays()
+    ball, t, planned = first[0]
+    k = int(np.searchsorted(a["t"], t + 0.04 - 1e-9))
+    return a["sig_ball_vel"][k, ball] + np.array([0.0, 0.0, G * (a["t"][k] - t)]) - planned
+
+
+def test_where_no_try_keeps_every_ball_the_rehearsal_tries_them_with_collision_avoidance_early():
+    """615 (10 s) drops a ball at each tempo with either feed-forward; with collision avoidance as each
+    carry is planned, at its default tempo with the feed-forward ahead it keeps every ball, and the bake
+    juggles there, and says so."""
+    result = tasks.runner(juggle, juggle.Settings(seconds=10.0, pattern="615").resolved(), 200.0).run()
+    tried = result.meta["rehearsal"]
+    plain = [q for q in tried if "avoidance" not in q]
+    assert len(plain) == 8 and all(q["first_miss"] is not None for q in plain)
+    assert tried[:8] == plain and all(q["avoidance"] == "carry" for q in tried[8:])
+    assert tried[-1]["first_miss"] is None and tried[-1]["feed_forward"] == "ahead"
+    assert result.meta["avoidance"] == "carry" and result.meta["feed_forward"] == "ahead"
+    assert not kinds(result, "drop") and not kinds(result, "collision")
+    summary, _ = juggle.outcome(result.events, result.meta)
+    assert "with the feed-forward ahead and collision avoidance as the carry is planned" in summary
 
 
 def test_just_after_a_switch_collision_avoidance_reads_the_balls_where_they_fly():

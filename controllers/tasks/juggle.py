@@ -107,15 +107,15 @@ def scenario_steps(settings):
     pattern = jp.resolve(s.pattern, s.dwell, s.flight)
     if s.dwell is not None or s.flight is not None:
         return _build(s, [(pattern, s.seconds)])
-    pattern, ahead, tried = yield from rehearsal.rehearse(
-        lambda p, ahead: _build(s, [(p, s.seconds)], ahead=ahead), pattern)
-    return _build(s, [(pattern, s.seconds)], tried, ahead)
+    pattern, way, tried = yield from rehearsal.rehearse(lambda p, way: _build(s, [(p, s.seconds)], **way), pattern)
+    return _build(s, [(pattern, s.seconds)], tried, **way)
 
 
-def _build(s, plan, rehearsed=(), ahead=False):
+def _build(s, plan, rehearsed=(), ahead=False, avoid_early=False):
     """The scenario of resolved settings `s` juggling `plan` ([(Pattern, seconds)]), with the tempos
     `rehearsed` before it (juggle_rehearsal.rehearse) in its meta, its arms' feed-forward formed `ahead`
-    (JuggleController._feed_forward_ahead) or at the tick's start."""
+    (JuggleController._feed_forward_ahead) or at the tick's start, and its collision avoidance looking as
+    each carry is planned too (`avoid_early`, juggle_hand.Hand._avoid_early) or at the push alone."""
     patterns, index = _unique([jp.sized(p, s.height) for p, _ in plan])
     n_balls = patterns[0].balls
     spec, rig, geo = juggle_model.build(bodies.adult(s.height, s.mass), n_balls)
@@ -123,7 +123,8 @@ def _build(s, plan, rehearsed=(), ahead=False):
     data = mujoco.MjData(model)
     program = Program(patterns, current=index[0])
     ctrl = JuggleController(model, data, geo, program, n_balls, CONTROL_DT,
-                            Scatter(np.random.default_rng(s.seed), s.variation), ahead=ahead)
+                            Scatter(np.random.default_rng(s.seed), s.variation), ahead=ahead,
+                            avoid_early=avoid_early)
     ctrl.schedule = _switch_times(plan, index)
     start(model, data, ctrl, geo)
     params = {"seconds": s.seconds, "pattern": s.pattern, "schedule": s.schedule, "dwell": s.dwell,
@@ -131,7 +132,8 @@ def _build(s, plan, rehearsed=(), ahead=False):
     meta = {"patterns": [p.name for p in patterns],
             "pattern_timing": [{"name": p.name, "siteswap": "".join(map(str, p.values)), "beat": p.beat,
                                 "dwell": p.dwell, "flight": p.flight} for p in patterns],
-            "rehearsal": list(rehearsed), "feed_forward": "ahead" if ahead else "start"}
+            "rehearsal": list(rehearsed), "feed_forward": "ahead" if ahead else "start",
+            "avoidance": "carry" if avoid_early else "push"}
     return Scenario("juggle", params, spec, model, data, ctrl, CONTROL_DT, s.seconds, s.seed, rig, extra_meta=meta)
 
 

@@ -62,10 +62,11 @@ class JuggleController:
                      "sig_pattern": ()}
     derived_signals = tuple(signal_shapes)
 
-    def __init__(self, model, data, geo, program, n_balls, control_dt, scatter, ahead=False):
+    def __init__(self, model, data, geo, program, n_balls, control_dt, scatter, ahead=False, avoid_early=False):
         self.model, self.data, self.geo, self.program = model, data, geo, program
         self.scatter = scatter                        # juggle_scatter.Scatter: each throw's variation
         self.ahead = ahead                            # the feed-forward at the tick's end (_feed_forward_ahead)
+        self.avoid_early = avoid_early                # collision avoidance when a carry is planned (Hand._decide)
         self.dt, self.nb = control_dt, n_balls
         self.step_dt = model.opt.timestep
         self.signal_shapes = dict(self.signal_shapes, sig_ball_pos=(n_balls, 3), sig_ball_vel=(n_balls, 3),

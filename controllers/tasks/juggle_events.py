@@ -147,8 +147,12 @@ def _rehearsed(tried):
 
 
 def _ahead(tried):
-    """How a rehearsal's try of the second round is told (juggle_rehearsal): its feed-forward ahead."""
-    return " with the feed-forward ahead" if tried.get("feed_forward") == "ahead" else ""
+    """How a rehearsal's try past the first round is told (juggle_rehearsal): its feed-forward ahead, its
+    collision avoidance early."""
+    ways = [said for key, value, said in (("feed_forward", "ahead", "the feed-forward ahead"),
+                                           ("avoidance", "carry", "collision avoidance as the carry is planned"))
+            if tried.get(key) == value]
+    return " with " + " and ".join(ways) if ways else ""
 
 
 def _count(n, one, many):

@@ -329,6 +329,8 @@ class Hand:
         self.rested = False
         p0, v0, a0 = self.seg.state(t0)
         self.release = self._release_for_carry(slot, p0, v0, t_throw - t0)
+        if self.ctrl.avoid_early:
+            self._avoid_early(slot)
         self.t_split, bottom = self._bottom_of_scoop(p0, v0, a0, t0, t_throw)
         self.seg = Quintic(t0, self.t_split, p0, v0, a0, *bottom)
         self.ctrl.plan(self.side, self.seg, t0)
@@ -347,6 +349,19 @@ class Hand:
             at[2] = np.clip(p0[2] - fall + rise, RELEASE_Z[0] * size, RELEASE_Z[1] * size)
             release = self.ctrl.release_state(self.side, slot, at, t_throw=self.t_release)
         return release
+
+    def _avoid_early(self, slot):
+        """Collision avoidance as the carry is planned, by a controller made `avoid_early` (the rehearsal's
+        fourth round, juggle_rehearsal): the release moves before the scoop is planned, so the hand moves
+        across over the whole carry instead of its push alone; the push looks again (_enter_accelerate) for
+        balls thrown since. 615's first 6, moved three radii forward at its push, left 0.36 m/s off its line
+        along x and dropped; moved as its carry was planned, 0.11 m/s. But the scoop then turns up under the
+        moved release, where the bent arm's lowest reach (juggle_ik.lowest) may be higher: 73's 7s, moved
+        three radii forward, turned up 3.5 cm higher and left 0.36 m/s short up (0.1 m/s over, moved at the
+        push). So it is a round of its own, after the others."""
+        shift = self.ctrl.avoid(self.side, slot, self.release)
+        if shift:
+            self.release = self.ctrl.release_state(self.side, slot, self.release[0], shift, self.t_release)
 
     def _bottom_of_scoop(self, p0, v0, a0, t0, t1):
         """(time, state) where the carry turns up. Across (x, y) the hand follows one quintic from catch

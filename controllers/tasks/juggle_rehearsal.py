@@ -6,8 +6,9 @@ it juggles the clip at it and, if a ball drops or two meet in the air, stops the
 TEMPOS in turn (the beat and the dwell moved together, so the empty hand's time moves by the same), and the
 bake juggles the first tempo that kept every ball to the clip's end. Where none did, it tries them again
 with the arms' feed-forward formed ahead, at the tick's end
-(juggle_control.JuggleController._feed_forward_ahead), then at SLOWER with either feed-forward, and failing
-that the bake juggles the try that kept them longest. A rehearsal is the bake's own deterministic
+(juggle_control.JuggleController._feed_forward_ahead), then at SLOWER with either feed-forward, then all
+of those again with collision avoidance looking as each carry is planned, not only at its push
+(juggle_hand.Hand._avoid_early), and failing that the bake juggles the try that kept them longest. A rehearsal is the bake's own deterministic
 simulation, so the same inputs and seed choose the same tempo; the try that kept every ball is the bake
 itself, which the operator and the command line keep instead of simulating it again (Trial.as_bake). The
 trials are runs in their own right (Trial, yielded by `rehearse`): the operator and the command line make
@@ -37,6 +38,7 @@ SLOWER = (0.04,)
 RATE = 10.0                  # Hz: the trace of a try made in one go (staged.drive), which nobody keeps
 MISSES = ("drop", "collision")
 AHEAD = {"feed_forward": "ahead"}   # what marks a try with the feed-forward ahead in `tried`
+EARLY = {"avoidance": "carry"}      # ... and one whose collision avoidance looks as the carry is planned
 #: events of a try between two looks for its first miss (a try stops there: what follows is not needed)
 CHECK_EVENTS = 100
 
@@ -57,24 +59,31 @@ def tempos(p, steps=TEMPOS):
 
 def rehearse(build, pattern):
     """Generator: yields each try's Trial for the caller to run to its end (staged.drive, staged.Staged),
-    and returns (pattern, ahead, tried): the tempo to juggle `pattern` at, whether with the feed-forward
-    ahead, and what each try did.
+    and returns (pattern, way, tried): the tempo to juggle `pattern` at, how (`way`: whether with the
+    feed-forward ahead, whether with collision avoidance early), and what each try did.
 
-    `build(p, ahead)` makes the Scenario of the clip with pattern p. `tried` lists, per try, its beat, dwell
-    and the time of its first drop or collision (None: it kept every ball), and `"feed_forward": "ahead"`
-    for a try with the feed-forward ahead."""
-    tried, best, best_miss = [], (pattern, False), -1.0
-    options = [(q, ahead) for steps in (TEMPOS, SLOWER) for ahead in (False, True) for q in tempos(pattern, steps)]
-    for k, (q, ahead) in enumerate(options):
-        trial = Trial(build(q, ahead), f"rehearsing tempo {k + 1} of {len(options)}")
+    `build(p, way)` makes the Scenario of the clip with pattern p, made `way` (keywords of juggle._build).
+    `tried` lists, per try, its beat, dwell and the time of its first drop or collision (None: it kept
+    every ball), with `"feed_forward": "ahead"` for a try with the feed-forward ahead and `"avoidance":
+    "carry"` for one with collision avoidance early."""
+    options = [(q, {"ahead": ahead, "avoid_early": early}) for early in (False, True) for steps in (TEMPOS, SLOWER)
+               for ahead in (False, True) for q in tempos(pattern, steps)]
+    tried, best, best_miss = [], options[0], -1.0
+    for k, (q, way) in enumerate(options):
+        trial = Trial(build(q, way), f"rehearsing tempo {k + 1} of {len(options)}")
         yield trial
         miss = trial.first_miss()
-        tried.append({"beat": q.beat, "dwell": q.dwell, "first_miss": miss, **(AHEAD if ahead else {})})
+        tried.append({"beat": q.beat, "dwell": q.dwell, "first_miss": miss, **_marks(way)})
         if miss is None:
-            return q, ahead, tried
+            return q, way, tried
         if miss > best_miss:
-            best, best_miss = (q, ahead), miss
+            best, best_miss = (q, way), miss
     return (*best, tried)
+
+
+def _marks(way):
+    """What marks a try in `tried` beyond its tempo: its feed-forward ahead, its avoidance early."""
+    return {**(AHEAD if way["ahead"] else {}), **(EARLY if way["avoid_early"] else {})}
 
 
 class Trial:

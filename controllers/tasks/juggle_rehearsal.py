@@ -1,28 +1,31 @@
 """Rehearsal: a juggler left to pick its own tempo tries it before the bake.
 
 The paper's juggler juggles at the timing it is given. Here, where the user gives neither a dwell nor a
-flight, the pattern's default timing (juggle_patterns.resolve) is where the juggler starts, not a promise:
-it juggles the clip at it and, if a ball drops or two meet in the air, stops there and juggles it at each of
+flight, the pattern's default timing (juggle_patterns.resolve) is where the juggler starts, not a promise: it
+juggles the clip at it and, if a ball drops or two meet in the air, stops there and juggles it at each of
 TEMPOS in turn (the beat and the dwell moved together, so the empty hand's time moves by the same), and the
-bake juggles the first tempo that kept every ball to the clip's end. Where none did, it tries them again
-with the arms' feed-forward formed ahead, at the tick's end
-(juggle_control.JuggleController._feed_forward_ahead), then at SLOWER with either feed-forward, then all
-of those again with collision avoidance looking as each carry is planned, not only at its push
-(juggle_hand.Hand._avoid_early), and failing that the bake juggles the try that kept them longest. A rehearsal is the bake's own deterministic
-simulation, so the same inputs and seed choose the same tempo; the try that kept every ball is the bake
-itself, which the operator and the command line keep instead of simulating it again (Trial.as_bake). The
-trials are runs in their own right (Trial, yielded by `rehearse`): the operator and the command line make
-them in steps (staged.Staged), so the status bar and stderr show them and Esc stops them like the bake.
+bake juggles the first tempo that kept every ball to the clip's end. Where none did, it tries them again with
+the arms' feed-forward formed ahead, at the tick's end (juggle_control.JuggleController._feed_forward_ahead),
+then at SLOWER with either feed-forward, then all of those again with collision avoidance looking as each
+carry is planned, not only at its push (juggle_hand.Hand._avoid_early), and failing that the bake juggles the
+try that kept them longest. A rehearsal is the bake's own deterministic simulation, so the same inputs and
+seed choose the same tempo; the try that kept every ball is the bake itself, which the operator and the
+command line keep instead of simulating it again (Trial.as_bake). The trials are runs in their own right
+(Trial, yielded by `rehearse`): the operator and the command line make them in steps (staged.Staged), so the
+status bar and stderr show them and Esc stops them like the bake.
 
-Measured on every siteswap of up to four throws (383, 30 s, 1.75 m): 188 keep every ball at the default
-tempo, 230 with the tempos (744, 753 and 447 among the 42 more; of those with a 7, 42 of 163 instead of 21),
-261 with the second round too (615 and 6451 among the 31 more; at 1.65 m, 132, 193 and 244), each try
-covering the clip's first 10 s, and 276 with each covering the whole clip (1227, 267 and 7702 among the 15
-more, each kept through 10 s by a tempo that dropped a ball later; at 1.65 m, 268, 552 among the 24 more),
-and 285 with the third round, 40 ms slower (17, 71, 1623 and 5313 and their rotations; at 1.65 m, 272); none
-that kept them before stops. Each tempo tried alone, 20 ms faster gained 28, 20 ms slower 8 and 40 ms faster
-30, overlapping. The named patterns, and every pattern that one of the tempos keeps through the clip, juggle
-exactly as before: the feed-forward ahead is tried only after them all, and 40 ms slower after both.
+Measured on every siteswap of up to four throws (383, 30 s, 1.75 m): 188 keep every ball at the default tempo,
+230 with the tempos (744, 753 and 447 among the 42 more; of those with a 7, 42 of 163 instead of 21), 261 with
+the second round too (615 and 6451 among the 31 more; at 1.65 m, 132, 193 and 244), each try covering the
+clip's first 10 s, and 276 with each covering the whole clip (1227, 267 and 7702 among the 15 more, each kept
+through 10 s by a tempo that dropped a ball later; at 1.65 m, 268, 552 among the 24 more), and 285 with the
+third round, 40 ms slower (17, 71, 1623 and 5313 and their rotations; at 1.65 m, 272); none that kept them
+before stops. Measured again on the code of 2026-12-21, the first three rounds keep 297 (281 at 1.65 m), and
+the fourth, collision avoidance as each carry is planned, 317 (296): 615, 2374 and the rotations of 0673,
+0677, 1757, 2675 and 5357 among the 20 more. Each tempo tried alone, 20 ms faster gained 28, 20 ms slower 8
+and 40 ms faster 30, overlapping. The named patterns, and every pattern that one of the tempos keeps through
+the clip, juggle exactly as before: the feed-forward ahead is tried only after them all, 40 ms slower after
+both, and the avoidance early after all of those.
 """
 from dataclasses import replace
 

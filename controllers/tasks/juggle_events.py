@@ -140,13 +140,13 @@ def _rehearsed(tried):
     own, kept = tried[0], [q for q in tried if q["first_miss"] is None]
     lost = f"its own {own['beat']:.2f} s lost a ball at {own['first_miss']:.2f} s in rehearsal"
     if kept:
-        return f", at a beat of {kept[0]['beat']:.2f} s{_ahead(kept[0])} ({lost})"
+        return f", at a beat of {kept[0]['beat']:.2f} s{_way(kept[0])} ({lost})"
     longest = max(tried, key=lambda q: q["first_miss"])
-    return (f", at a beat of {longest['beat']:.2f} s{_ahead(longest)}, the tempo that kept every ball longest in "
+    return (f", at a beat of {longest['beat']:.2f} s{_way(longest)}, the tempo that kept every ball longest in "
             f"rehearsal ({longest['first_miss']:.2f} s; none of the {len(tried)} tried kept them all)")
 
 
-def _ahead(tried):
+def _way(tried):
     """How a rehearsal's try past the first round is told (juggle_rehearsal): its feed-forward ahead, its
     collision avoidance early."""
     ways = [said for key, value, said in (("feed_forward", "ahead", "the feed-forward ahead"),

@@ -56,7 +56,7 @@ class SubprocessRunner:
     def _read(self):
         for line in self.proc.stderr:
             stage, colon, pct = line.strip().partition(": ")
-            if colon and (stage == "simulating" or stage.startswith("rehearsing tempo ")):
+            if colon and (stage == "simulating" or stage.startswith("rehearsing ")):
                 # a try of the rehearsal covers the clip and may be the bake, so it moves the bar too (Staged)
                 self.stage, self.fraction = stage, float(pct.rstrip("%")) / 100.0
                 if stage != "simulating":

@@ -217,6 +217,9 @@ def test_the_status_bar_and_the_child_process_say_when_the_juggler_rehearses():
     child._read()
     assert (child.stage, child.stage_fraction) == ("rehearsing tempo 1 of 4", 0.35)
     assert (child.fraction, child.errors) == (0.35, [])
+    child.proc = SimpleNamespace(stderr=iter(["rehearsing try 2 of 4: 60%\n"]))   # at a timing given
+    child._read()
+    assert (child.stage, child.stage_fraction, child.errors) == ("rehearsing try 2 of 4", 0.6, [])
     child.proc = SimpleNamespace(stderr=iter(["simulating: 12%\n", "error: --pattern: got '711'\n"]))
     child._read()
     assert (child.stage, child.fraction, child.errors) == ("simulating", 0.12, ["error: --pattern: got '711'"])

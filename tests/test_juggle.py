@@ -24,6 +24,12 @@ def fountain():
     return simulate(juggle.scenario(juggle.Settings(seconds=20.0, pattern="fountain")))
 
 
+def bake(**settings):
+    """The run the operator and the command line make (tasks.runner): the rehearsal's try that kept every
+    ball is the bake, not simulated again as juggle.scenario's caller would."""
+    return tasks.runner(juggle, juggle.Settings(**settings).resolved(), 200.0).run()
+
+
 def kinds(result, kind):
     return [e for e in result.events if e["kind"] == kind]
 
@@ -254,20 +260,43 @@ def _release_errors(scn, value):
     return off
 
 
-def test_only_a_default_timing_is_rehearsed_and_one_that_keeps_its_balls_stays():
+def test_a_default_timing_that_keeps_its_balls_stays_and_a_timing_given_is_kept():
+    """Only a default timing's tempo is rehearsed; at a timing the user gave, a dwell and flight or a
+    schedule, only the juggler's ways are (juggle_rehearsal.WAYS), at that timing."""
     from active_motion.controllers.tasks import juggle_rehearsal as rehearsal
 
     own = juggle.scenario(juggle.Settings(seconds=12.0, pattern="cascade"))
     assert own.extra_meta["rehearsal"] == [{"beat": 0.26, "dwell": 0.26, "first_miss": None}]
     assert own.controller.program.patterns[0].beat == jp.resolve("cascade").beat
     users = juggle.scenario(juggle.Settings(seconds=12.0, pattern="744", dwell=0.26, flight=1.04))
-    assert users.extra_meta["rehearsal"] == []
-    assert juggle.scenario(juggle.Settings(seconds=12.0, schedule="cascade:6,shower:6")).extra_meta["rehearsal"] == []
+    tried = users.extra_meta["rehearsal"]   # 744 drops a ball at this timing in every way
+    assert len(tried) == len(rehearsal.WAYS) == 4 and all(q["first_miss"] is not None for q in tried)
+    assert all(q["beat"] == pytest.approx(0.26) and q["dwell"] == 0.26 for q in tried)
+    assert users.controller.program.patterns[0].dwell == 0.26
+    schedule = juggle.scenario(juggle.Settings(seconds=12.0, schedule="cascade:6,shower:6"))
+    assert schedule.extra_meta["rehearsal"] == [{"first_miss": None}]
     for name in ("cascade", "shower", "7531", "441"):
         options = rehearsal.tempos(jp.resolve(name))
         assert options[0] == jp.resolve(name)
         for q in options:
             jp.check_timing(q, "--pattern")
+
+
+def test_a_timing_given_is_juggled_in_the_first_way_that_keeps_every_ball_at_it():
+    """5124 at its own timing given as the user's (dwell 0.18 s, flight 0.63 s) drops a ball at 1.2 s with
+    the feed-forward at the tick's start, and keeps them all with it ahead: the bake juggles that way, at the
+    user's beat and dwell, and says so."""
+    result = bake(seconds=4.0, pattern="5124", dwell=0.18, flight=0.63)
+    first, second = result.meta["rehearsal"]
+    assert first["first_miss"] == pytest.approx(1.21, abs=0.05) and "feed_forward" not in first
+    assert second["first_miss"] is None and second["feed_forward"] == "ahead"
+    assert result.meta["feed_forward"] == "ahead" and result.meta["avoidance"] == "push"
+    timing = result.meta["pattern_timing"][0]
+    assert timing["beat"] == pytest.approx(0.27) and timing["dwell"] == 0.18 == first["dwell"] == second["dwell"]
+    assert not kinds(result, "drop") and not kinds(result, "collision")
+    summary, warnings = juggle.outcome(result.events, result.meta)
+    assert summary.endswith(" no drop, with the feed-forward ahead (the first try lost a ball at "
+                            f"{first['first_miss']:.2f} s in rehearsal)") and not warnings
 
 
 def test_a_rehearsal_runs_in_steps_with_its_progress_and_picks_the_same_tempo():
@@ -299,7 +328,7 @@ def test_a_rehearsal_runs_in_steps_with_its_progress_and_picks_the_same_tempo():
     a, b = whole.trace.arrays(), steps.trace.arrays()
     assert all(np.array_equal(a[k], b[k]) for k in a) and steps.events == whole.events
     users = tasks.runner(juggle, juggle.Settings(seconds=1.0, pattern="744", dwell=0.26, flight=1.04).resolved())
-    assert users.stage == "simulating"
+    assert users.stage == "rehearsing try 1 of 4"   # the user's timing: only the ways are tried
 
 
 def test_the_command_line_shows_the_rehearsal_before_the_simulation(tmp_path):
@@ -321,7 +350,7 @@ def test_a_schedule_into_or_out_of_passes_switches_and_keeps_its_balls(schedule)
     back, held 0.09 s between (siteswap.transition's passes_in_a_row). Into 531 from the fountain and from 423,
     531's first 1 passed a 4 where 531 passes a 5, caught lower and wider 0.15 s after its hand's 5, and a ball
     dropped 1.3 s after the switch (siteswap.transition's arrivals)."""
-    result = simulate(juggle.scenario(juggle.Settings(schedule=schedule)))
+    result = bake(schedule=schedule)
     switches = kinds(result, "transition")
     assert len(switches) == 1 and 6.0 <= switches[0]["t"] <= 9.0
     assert switches[0]["to"] == schedule.split(",")[1].split(":")[0]
@@ -391,6 +420,14 @@ def test_a_bake_reports_its_catches_and_warns_of_drops_and_collisions():
     summary, warnings = juggle.outcome(events, {"rehearsal": none})
     assert summary.endswith(", at a beat of 0.24 s, the tempo that kept every ball longest in rehearsal (2.50 s; "
                             "none of the 2 tried kept them all)") and len(warnings) == 2
+    # at a timing the user gave, the rehearsal's tries keep it (juggle_rehearsal.WAYS): only the way is said
+    ways = [{"first_miss": 1.2}, {"first_miss": None, "feed_forward": "ahead"}]
+    summary, _ = juggle.outcome(events[:2], {"rehearsal": ways})
+    assert summary == "1 catch, no drop, with the feed-forward ahead (the first try lost a ball at 1.20 s in rehearsal)"
+    ways = [dict(own, first_miss=2.5), dict(own, first_miss=1.2, avoidance="carry")]
+    summary, _ = juggle.outcome(events, {"rehearsal": ways})
+    assert summary.endswith(", as the first try, which kept every ball longest in rehearsal (2.50 s; none of the 2 "
+                            "tried kept them all)")
 
 
 def test_the_command_line_warns_when_the_juggler_drops_a_ball(tmp_path):
@@ -466,7 +503,7 @@ def test_cli_refuses_an_invalid_siteswap_and_writes_nothing(tmp_path):
 
 def test_the_issue_schedule_keeps_every_ball_through_three_transitions():
     plan = "cascade:15,shower:15,fountain:15,cascade:15"
-    result = simulate(juggle.scenario(juggle.Settings(schedule=plan)))
+    result = bake(schedule=plan)
     assert not kinds(result, "drop") and not kinds(result, "collision")
     moves = kinds(result, "transition")
     assert [(e["from"], e["to"]) for e in moves] == [("cascade", "shower"), ("shower", "fountain"),
@@ -577,7 +614,7 @@ def test_collision_avoidance_finds_the_closest_approach_between_samples():
 def test_a_switch_keeps_every_ball_where_a_throw_would_meet_a_ball_in_the_air_head_on():
     """531 into 441: the first 4 after the switch met the falling 5 head on, between the samples of the
     prediction collision avoidance used to make (juggle_control.closest_approach)."""
-    result = simulate(juggle.scenario(juggle.Settings(schedule="531:4,441:4")))
+    result = bake(schedule="531:4,441:4")
     assert len(kinds(result, "transition")) == 1
     assert not kinds(result, "drop") and not kinds(result, "collision")
 
@@ -586,7 +623,7 @@ def test_collision_avoidance_finds_a_ball_that_would_cross_between_two_samples()
     """663's first 6, thrown at 0.51 s, rose into a falling 3 70 ms later, between two of the 30 points of its
     flight (45 ms apart) where a steady pattern's avoidance looked for the others, and struck it. Each pair's
     exact closest approach, at every throw, moves that throw instead (juggle_control._ball_gap)."""
-    result = simulate(juggle.scenario(juggle.Settings(seconds=1.5, pattern="663", dwell=0.26, flight=1.04)))
+    result = bake(seconds=1.5, pattern="663", dwell=0.26, flight=1.04)
     first = kinds(result, "throw")[0]
     assert first["t"] == pytest.approx(0.51)
     assert [e for e in kinds(result, "avoid") if e["ball"] == first["ball"] and e["t"] == pytest.approx(first["t"])]
@@ -662,7 +699,7 @@ def test_just_after_a_switch_collision_avoidance_reads_the_balls_where_they_fly(
     assert ctrl.avoid(1, slot, release) != 0.0               # just after a switch, by the flights seen
     ctrl.rec.now = now + SWITCH_SETTLE + 0.01
     assert ctrl.avoid(1, slot, release) == 0.0
-    result = simulate(juggle.scenario(juggle.Settings(schedule="441:6,fountain:6")))
+    result = bake(schedule="441:6,fountain:6")
     assert len(kinds(result, "transition")) == 1
     assert not kinds(result, "drop") and not kinds(result, "collision")
 

@@ -94,8 +94,9 @@ def parse_schedule(text, dwell=None, flight=None):
 
 
 def scenario(settings):
-    """The juggle `settings` ask for. A single pattern left at its default timing is rehearsed first
-    (juggle_rehearsal): the juggler takes the first tempo near it that keeps every ball."""
+    """The juggle `settings` ask for, rehearsed first (juggle_rehearsal): a single pattern left at its default
+    timing juggles at the first tempo near it that keeps every ball, and a timing the user gave (a dwell, a
+    flight, a schedule) in the first of the juggler's ways that keeps every ball at it."""
     return drive(scenario_steps(settings))
 
 
@@ -103,11 +104,13 @@ def scenario_steps(settings):
     """scenario, as a generator (staged): yields the rehearsal's trials, returns the Scenario."""
     s = settings.resolved()
     if s.schedule:
-        return _build(s, parse_schedule(s.schedule, s.dwell, s.flight))
+        plan = parse_schedule(s.schedule, s.dwell, s.flight)
+        _, way, tried = yield from rehearsal.rehearse(lambda _, way: _build(s, plan, **way), None, own_timing=False)
+        return _build(s, plan, tried, **way)
     pattern = jp.resolve(s.pattern, s.dwell, s.flight)
-    if s.dwell is not None or s.flight is not None:
-        return _build(s, [(pattern, s.seconds)])
-    pattern, way, tried = yield from rehearsal.rehearse(lambda p, way: _build(s, [(p, s.seconds)], **way), pattern)
+    own_timing = s.dwell is None and s.flight is None
+    pattern, way, tried = yield from rehearsal.rehearse(lambda p, way: _build(s, [(p, s.seconds)], **way), pattern,
+                                                        own_timing)
     return _build(s, [(pattern, s.seconds)], tried, **way)
 
 

@@ -137,6 +137,8 @@ def _rehearsed(tried):
     """What the rehearsal changed, for the summary: nothing where the pattern's own tempo kept its balls."""
     if len(tried) < 2:
         return ""
+    if all(q.get("beat") == tried[0].get("beat") and q.get("dwell") == tried[0].get("dwell") for q in tried):
+        return _rehearsed_ways(tried)
     own, kept = tried[0], [q for q in tried if q["first_miss"] is None]
     lost = f"its own {own['beat']:.2f} s lost a ball at {own['first_miss']:.2f} s in rehearsal"
     if kept:
@@ -144,6 +146,18 @@ def _rehearsed(tried):
     longest = max(tried, key=lambda q: q["first_miss"])
     return (f", at a beat of {longest['beat']:.2f} s{_way(longest)}, the tempo that kept every ball longest in "
             f"rehearsal ({longest['first_miss']:.2f} s; none of the {len(tried)} tried kept them all)")
+
+
+def _rehearsed_ways(tried):
+    """_rehearsed where every try kept the timing (the user's, juggle_rehearsal.WAYS): only the way is said."""
+    kept = [q for q in tried if q["first_miss"] is None]
+    lost = f"the first try lost a ball at {tried[0]['first_miss']:.2f} s in rehearsal"
+    if kept:
+        return f",{_way(kept[0])} ({lost})"
+    longest = max(tried, key=lambda q: q["first_miss"])
+    which = f"the try{_way(longest)}" if _way(longest) else "the first try"
+    return (f", as {which}, which kept every ball longest in rehearsal ({longest['first_miss']:.2f} s; none of "
+            f"the {len(tried)} tried kept them all)")
 
 
 def _way(tried):

@@ -1,18 +1,22 @@
-"""Rehearsal: a juggler left to pick its own tempo tries it before the bake.
+"""Rehearsal: the juggler tries a clip before the bake, at tempos near its own or, at a timing given, its ways.
 
-The paper's juggler juggles at the timing it is given. Here, where the user gives neither a dwell nor a
-flight, the pattern's default timing (juggle_patterns.resolve) is where the juggler starts, not a promise: it
-juggles the clip at it and, if a ball drops or two meet in the air, stops there and juggles it at each of
-TEMPOS in turn (the beat and the dwell moved together, so the empty hand's time moves by the same), and the
-bake juggles the first tempo that kept every ball to the clip's end. Where none did, it tries them again with
-the arms' feed-forward formed ahead, at the tick's end (juggle_control.JuggleController._feed_forward_ahead),
-then at SLOWER with either feed-forward, then all of those again with collision avoidance looking as each
-carry is planned, not only at its push (juggle_hand.Hand._avoid_early), and failing that the bake juggles the
-try that kept them longest. A rehearsal is the bake's own deterministic simulation, so the same inputs and
-seed choose the same tempo; the try that kept every ball is the bake itself, which the operator and the
-command line keep instead of simulating it again (Trial.as_bake). The trials are runs in their own right
-(Trial, yielded by `rehearse`): the operator and the command line make them in steps (staged.Staged), so the
-status bar and stderr show them and Esc stops them like the bake.
+The paper's juggler juggles at the timing it is given, and so does this one where the user gives a dwell, a
+flight or a schedule: there it tries only its own ways (WAYS: the feed-forward at the tick's start or ahead,
+collision avoidance at the push or as the carry is planned, as in the rounds below) at that timing, and the
+bake juggles the first that kept every ball, else the one that kept them longest. Where the user gives neither
+a dwell nor a flight, the pattern's default timing (juggle_patterns.resolve) is where the juggler starts, not
+a promise: it juggles the clip at it and, if a ball drops or two meet in the air, stops there and juggles it
+at each of TEMPOS in turn (the beat and the dwell moved together, so the empty hand's time moves by the same),
+and the bake juggles the first tempo that kept every ball to the clip's end. Where none did, it tries them
+again with the arms' feed-forward formed ahead, at the tick's end
+(juggle_control.JuggleController._feed_forward_ahead), then at SLOWER with either feed-forward, then all of
+those again with collision avoidance looking as each carry is planned, not only at its push
+(juggle_hand.Hand._avoid_early), and failing that the bake juggles the try that kept them longest. A rehearsal
+is the bake's own deterministic simulation, so the same inputs and seed choose the same tempo; the try that
+kept every ball is the bake itself, which the operator and the command line keep instead of simulating it
+again (Trial.as_bake). The trials are runs in their own right (Trial, yielded by `rehearse`): the operator and
+the command line make them in steps (staged.Staged), so the status bar and stderr show them and Esc stops them
+like the bake.
 
 Measured on every siteswap of up to four throws (383, 30 s, 1.75 m): 188 keep every ball at the default tempo,
 230 with the tempos (744, 753 and 447 among the 42 more; of those with a 7, 42 of 163 instead of 21), 261 with
@@ -25,7 +29,9 @@ the fourth, collision avoidance as each carry is planned, 317 (296): 615, 2374 a
 0677, 1757, 2675 and 5357 among the 20 more. Each tempo tried alone, 20 ms faster gained 28, 20 ms slower 8
 and 40 ms faster 30, overlapping. The named patterns, and every pattern that one of the tempos keeps through
 the clip, juggle exactly as before: the feed-forward ahead is tried only after them all, 40 ms slower after
-both, and the avoidance early after all of those.
+both, and the avoidance early after all of those. At a timing given: the default timings of the 358 of them
+that repeat no shorter one, given as the user's, keep every ball in 236 instead of 164 in the first way alone
+(30 s, 1.75 m), and 94 of 96 switches between two siteswaps (10 s each) instead of 88.
 """
 from dataclasses import replace
 
@@ -60,23 +66,34 @@ def tempos(p, steps=TEMPOS):
     return out
 
 
-def rehearse(build, pattern):
+#: the ways a timing given by the user is rehearsed, in the order tried: the rounds above at its one tempo
+WAYS = [{"ahead": ahead, "avoid_early": early} for early in (False, True) for ahead in (False, True)]
+
+
+def rehearse(build, pattern, own_timing=True):
     """Generator: yields each try's Trial for the caller to run to its end (staged.drive, staged.Staged),
     and returns (pattern, way, tried): the tempo to juggle `pattern` at, how (`way`: whether with the
     feed-forward ahead, whether with collision avoidance early), and what each try did.
 
     `build(p, way)` makes the Scenario of the clip with pattern p, made `way` (keywords of juggle._build).
-    `tried` lists, per try, its beat, dwell and the time of its first drop or collision (None: it kept
-    every ball), with `"feed_forward": "ahead"` for a try with the feed-forward ahead and `"avoidance":
-    "carry"` for one with collision avoidance early."""
-    options = [(q, {"ahead": ahead, "avoid_early": early}) for early in (False, True) for steps in (TEMPOS, SLOWER)
-               for ahead in (False, True) for q in tempos(pattern, steps)]
+    Where the user gave the timing (`own_timing` False: a dwell or a flight of their own, or a schedule,
+    whose `pattern` is None), the juggler keeps it and only the ways are tried (WAYS).
+    `tried` lists, per try, its beat, dwell (not for a schedule) and the time of its first drop or collision
+    (None: it kept every ball), with `"feed_forward": "ahead"` for a try with the feed-forward ahead and
+    `"avoidance": "carry"` for one with collision avoidance early."""
+    if own_timing:
+        options = [(q, {"ahead": ahead, "avoid_early": early}) for early in (False, True)
+                   for steps in (TEMPOS, SLOWER) for ahead in (False, True) for q in tempos(pattern, steps)]
+    else:
+        options = [(pattern, way) for way in WAYS]
+    what = "tempo" if own_timing else "try"
     tried, best, best_miss = [], options[0], -1.0
     for k, (q, way) in enumerate(options):
-        trial = Trial(build(q, way), f"rehearsing tempo {k + 1} of {len(options)}")
+        trial = Trial(build(q, way), f"rehearsing {what} {k + 1} of {len(options)}")
         yield trial
         miss = trial.first_miss()
-        tried.append({"beat": q.beat, "dwell": q.dwell, "first_miss": miss, **_marks(way)})
+        timing = {"beat": q.beat, "dwell": q.dwell} if q is not None else {}
+        tried.append({**timing, "first_miss": miss, **_marks(way)})
         if miss is None:
             return q, way, tried
         if miss > best_miss:

@@ -299,6 +299,24 @@ def test_a_timing_given_is_juggled_in_the_first_way_that_keeps_every_ball_at_it(
                             f"{first['first_miss']:.2f} s in rehearsal)") and not warnings
 
 
+def test_where_no_tempo_keeps_every_ball_the_rehearsal_moves_the_dwell_alone():
+    """147 drops a ball within 2.6 s at every tempo of the first four rounds and keeps them all with its dwell
+    20 ms longer at its own beat (juggle_rehearsal.dwells), with the feed-forward ahead: the fifth round."""
+    result = bake(seconds=4.0, pattern="147")
+    tried = result.meta["rehearsal"]
+    own, kept = tried[0], tried[-1]
+    assert all(q["first_miss"] < 2.6 for q in tried[:-1]) and kept["first_miss"] is None
+    assert len({(q["beat"], q["dwell"]) for q in tried[:-1]}) > 1     # the tempos were tried first
+    assert kept["beat"] == own["beat"] and kept["dwell"] == pytest.approx(own["dwell"] + 0.02)
+    assert kept["feed_forward"] == "ahead" and "avoidance" not in kept
+    timing = result.meta["pattern_timing"][0]
+    assert (timing["beat"], timing["dwell"]) == (kept["beat"], kept["dwell"])
+    assert not kinds(result, "drop") and not kinds(result, "collision")
+    summary, _ = juggle.outcome(result.events, result.meta)
+    assert summary.endswith(f", at a dwell of {kept['dwell']:.2f} s with the feed-forward ahead (its own dwell of "
+                            f"{own['dwell']:.2f} s lost a ball at {own['first_miss']:.2f} s in rehearsal)")
+
+
 def test_a_rehearsal_runs_in_steps_with_its_progress_and_picks_the_same_tempo():
     """The operator and the command line run the rehearsal in steps (staged.Staged), so the status bar and
     stderr show it and Esc stops it: each try covers the clip, stops at its first miss, and the one that
@@ -315,12 +333,13 @@ def test_a_rehearsal_runs_in_steps_with_its_progress_and_picks_the_same_tempo():
         seen.append((staged.stage, staged.fraction))
     stages = list(dict.fromkeys(stage for stage, _ in seen))
     # three tempos at the feed-forward of the tick's start, then the same three ahead (its timing refuses the
-    # third round's 40 ms slower), then those six with collision avoidance early: 12 tries at most
-    # (20 ms faster drops a ball at 3.9 s, 40 ms faster keeps them)
-    assert stages == ["rehearsing tempo 1 of 12", "rehearsing tempo 2 of 12", "rehearsing tempo 3 of 12", "simulating"]
+    # third round's 40 ms slower), then those six with collision avoidance early, then the dwell alone 20 and
+    # 40 ms shorter and longer in each of the four ways: 28 tries at most (20 ms faster drops a ball at 3.9 s,
+    # 40 ms faster keeps them)
+    assert stages == ["rehearsing tempo 1 of 28", "rehearsing tempo 2 of 28", "rehearsing tempo 3 of 28", "simulating"]
     # the first try's progress is of the clip; it stops soon after its miss at 3.18 s (0.64 of the clip: a
     # drop is seen as the ball nears the floor), not at the clip's end
-    first = [f for stage, f in seen if stage == "rehearsing tempo 1 of 12"]
+    first = [f for stage, f in seen if stage == "rehearsing tempo 1 of 28"]
     assert 0.0 < first[0] < 0.5 < first[-1] < 0.8
     assert seen.index(("simulating", 1.0)) == len(seen) - 1   # the third try was the bake: nothing run again
     steps = staged.result()
@@ -335,7 +354,7 @@ def test_the_command_line_shows_the_rehearsal_before_the_simulation(tmp_path):
     r = run_cli("bake", "juggle", "--seconds", "1", "--trace", tmp_path / "t.npz")
     assert r.returncode == 0, r.stderr
     lines = r.stderr.splitlines()
-    rehearsing = [k for k, line in enumerate(lines) if line.startswith("rehearsing tempo 1 of 20: ")]
+    rehearsing = [k for k, line in enumerate(lines) if line.startswith("rehearsing tempo 1 of 36: ")]
     simulating = [k for k, line in enumerate(lines) if line.startswith("simulating: ")]
     assert rehearsing and simulating and max(rehearsing) < min(simulating)
 
@@ -420,6 +439,11 @@ def test_a_bake_reports_its_catches_and_warns_of_drops_and_collisions():
     summary, warnings = juggle.outcome(events, {"rehearsal": none})
     assert summary.endswith(", at a beat of 0.24 s, the tempo that kept every ball longest in rehearsal (2.50 s; "
                             "none of the 2 tried kept them all)") and len(warnings) == 2
+    # a dwell moved alone (the rehearsal's fifth round) is said as the dwell
+    shorter = [dict(own, first_miss=1.2), {"beat": 0.26, "dwell": 0.24, "first_miss": None}]
+    summary, _ = juggle.outcome(events[:2], {"rehearsal": shorter})
+    assert summary == ("1 catch, no drop, at a dwell of 0.24 s (its own dwell of 0.26 s lost a ball at 1.20 s in "
+                       "rehearsal)")
     # at a timing the user gave, the rehearsal's tries keep it (juggle_rehearsal.WAYS): only the way is said
     ways = [{"first_miss": 1.2}, {"first_miss": None, "feed_forward": "ahead"}]
     summary, _ = juggle.outcome(events[:2], {"rehearsal": ways})

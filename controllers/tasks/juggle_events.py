@@ -140,12 +140,26 @@ def _rehearsed(tried):
     if all(q.get("beat") == tried[0].get("beat") and q.get("dwell") == tried[0].get("dwell") for q in tried):
         return _rehearsed_ways(tried)
     own, kept = tried[0], [q for q in tried if q["first_miss"] is None]
-    lost = f"its own {own['beat']:.2f} s lost a ball at {own['first_miss']:.2f} s in rehearsal"
     if kept:
-        return f", at a beat of {kept[0]['beat']:.2f} s{_way(kept[0])} ({lost})"
+        return f", {_at(kept[0], own)}{_way(kept[0])} ({_lost(kept[0], own)})"
     longest = max(tried, key=lambda q: q["first_miss"])
-    return (f", at a beat of {longest['beat']:.2f} s{_way(longest)}, the tempo that kept every ball longest in "
+    what = "try" if _dwell_alone(longest, own) else "tempo"
+    return (f", {_at(longest, own)}{_way(longest)}, the {what} that kept every ball longest in "
             f"rehearsal ({longest['first_miss']:.2f} s; none of the {len(tried)} tried kept them all)")
+
+
+def _dwell_alone(q, own):
+    """Whether try q moved the dwell alone (juggle_rehearsal.dwells), not the tempo (beat and dwell)."""
+    return q["beat"] == own["beat"] and q["dwell"] != own["dwell"]
+
+
+def _at(q, own):
+    return f"at a dwell of {q['dwell']:.2f} s" if _dwell_alone(q, own) else f"at a beat of {q['beat']:.2f} s"
+
+
+def _lost(q, own):
+    said = f"dwell of {own['dwell']:.2f} s" if _dwell_alone(q, own) else f"{own['beat']:.2f} s"
+    return f"its own {said} lost a ball at {own['first_miss']:.2f} s in rehearsal"
 
 
 def _rehearsed_ways(tried):

@@ -11,11 +11,12 @@ and the bake juggles the first tempo that kept every ball to the clip's end. Whe
 again with the arms' feed-forward formed ahead, at the tick's end
 (juggle_control.JuggleController._feed_forward_ahead), then at SLOWER with either feed-forward, then all of
 those again with collision avoidance looking as each carry is planned, not only at its push
-(juggle_hand.Hand._avoid_early), and failing that the bake juggles the try that kept them longest. A rehearsal
-is the bake's own deterministic simulation, so the same inputs and seed choose the same tempo; the try that
-kept every ball is the bake itself, which the operator and the command line keep instead of simulating it
-again (Trial.as_bake). The trials are runs in their own right (Trial, yielded by `rehearse`): the operator and
-the command line make them in steps (staged.Staged), so the status bar and stderr show them and Esc stops them
+(juggle_hand.Hand._avoid_early), then, at its own beat, with the dwell alone moved by each of DWELLS in each
+of the four ways (`dwells`), and failing that the bake juggles the try that kept them longest. A rehearsal is
+the bake's own deterministic simulation, so the same inputs and seed choose the same tempo; the try that kept
+every ball is the bake itself, which the operator and the command line keep instead of simulating it again
+(Trial.as_bake). The trials are runs in their own right (Trial, yielded by `rehearse`): the operator and the
+command line make them in steps (staged.Staged), so the status bar and stderr show them and Esc stops them
 like the bake.
 
 Measured on every siteswap of up to four throws (383, 30 s, 1.75 m): 188 keep every ball at the default tempo,
@@ -44,6 +45,10 @@ TEMPOS = (0.0, -0.02, 0.02, -0.04)   # s added to the default beat and dwell, in
 #: rotations) and 5313, where 60 and 80 ms faster kept none (since the scoop turns up within the arm's reach,
 #: juggle_hand.REACH_DIP, those keep their balls in the first two rounds, and 1344 and 3441 in this one)
 SLOWER = (0.04,)
+#: s added to the dwell alone (the beat kept), in the order tried, in the fifth round, after all of the others:
+#: a shorter dwell leaves the empty hand longer for its next catch and the balls fly longer; a longer one gives
+#: the carry longer and the balls shorter, lower flights
+DWELLS = (-0.02, 0.02, -0.04, 0.04)
 RATE = 10.0                  # Hz: the trace of a try made in one go (staged.drive), which nobody keeps
 MISSES = ("drop", "collision")
 AHEAD = {"feed_forward": "ahead"}   # what marks a try with the feed-forward ahead in `tried`
@@ -55,9 +60,18 @@ CHECK_EVENTS = 100
 def tempos(p, steps=TEMPOS):
     """Pattern p at each of `steps` that Shannon's theorem and the hands' time allow (TEMPOS: p itself
     first)."""
+    return _allowed(replace(p, beat=round(p.beat + step, 4), dwell=round(p.dwell + step, 4)) if step else p
+                    for step in steps)
+
+
+def dwells(p, steps=DWELLS):
+    """Pattern p with its dwell moved by each of `steps`, its beat kept, where the timing allows."""
+    return _allowed(replace(p, dwell=round(p.dwell + step, 4)) for step in steps)
+
+
+def _allowed(timings):
     out = []
-    for step in steps:
-        q = replace(p, beat=round(p.beat + step, 4), dwell=round(p.dwell + step, 4)) if step else p
+    for q in timings:
         try:
             jp.check_timing(q, "--pattern")
         except InputError:
@@ -84,6 +98,8 @@ def rehearse(build, pattern, own_timing=True):
     if own_timing:
         options = [(q, {"ahead": ahead, "avoid_early": early}) for early in (False, True)
                    for steps in (TEMPOS, SLOWER) for ahead in (False, True) for q in tempos(pattern, steps)]
+        options += [(q, {"ahead": ahead, "avoid_early": early}) for early in (False, True) for ahead in (False, True)
+                    for q in dwells(pattern)]
     else:
         options = [(pattern, way) for way in WAYS]
     what = "tempo" if own_timing else "try"

@@ -98,8 +98,7 @@ def rehearse(build, pattern, own_timing=True):
     if own_timing:
         options = [(q, {"ahead": ahead, "avoid_early": early}) for early in (False, True)
                    for steps in (TEMPOS, SLOWER) for ahead in (False, True) for q in tempos(pattern, steps)]
-        options += [(q, {"ahead": ahead, "avoid_early": early}) for early in (False, True) for ahead in (False, True)
-                    for q in dwells(pattern)]
+        options += [(q, way) for way in WAYS for q in dwells(pattern)]
     else:
         options = [(pattern, way) for way in WAYS]
     what = "tempo" if own_timing else "try"

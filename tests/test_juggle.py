@@ -217,15 +217,19 @@ def test_where_no_tempo_keeps_every_ball_the_rehearsal_tries_them_with_the_feed_
 
 
 def test_where_neither_feed_forward_keeps_every_ball_the_rehearsal_tries_40_ms_slower():
-    """1344 drops a ball within 3 s at each of its four tempos with either feed-forward; 40 ms slower, with
-    the feed-forward of the tick's start, it keeps every ball, and that try is the bake."""
-    result = tasks.runner(juggle, juggle.Settings(seconds=10.0, pattern="1344").resolved(), 200.0).run()
+    """17 at --variation 1 (seed 1) drops a ball within 9 s at each of its four tempos with either
+    feed-forward; 40 ms slower it drops one with the feed-forward of the tick's start and keeps every ball
+    with it ahead, and that try is the bake."""
+    settings = juggle.Settings(seconds=10.0, pattern="17", variation=1.0, seed=1).resolved()
+    result = tasks.runner(juggle, settings, 200.0).run()
     tried = result.meta["rehearsal"]
-    assert len(tried) == 9 and all(q["first_miss"] < 3.0 for q in tried[:-1])
-    assert sum(q.get("feed_forward") == "ahead" for q in tried[:-1]) == 4
-    own, last = tried[0], tried[-1]
-    assert (last["beat"], last["dwell"]) == (pytest.approx(own["beat"] + 0.04), pytest.approx(own["dwell"] + 0.04))
-    assert last["first_miss"] is None and "feed_forward" not in last and result.meta["feed_forward"] == "start"
+    assert len(tried) == 10 and all(q["first_miss"] < 9.0 for q in tried[:-1])
+    assert sum(q.get("feed_forward") == "ahead" for q in tried[:8]) == 4
+    own, slower, last = tried[0], tried[8], tried[-1]
+    for q in (slower, last):
+        assert (q["beat"], q["dwell"]) == (pytest.approx(own["beat"] + 0.04), pytest.approx(own["dwell"] + 0.04))
+    assert "feed_forward" not in slower and last["feed_forward"] == "ahead" and last["first_miss"] is None
+    assert result.meta["feed_forward"] == "ahead"
     assert result.meta["pattern_timing"][0]["beat"] == pytest.approx(last["beat"])
     assert not kinds(result, "drop") and not kinds(result, "collision")
 
@@ -300,12 +304,12 @@ def test_a_timing_given_is_juggled_in_the_first_way_that_keeps_every_ball_at_it(
 
 
 def test_where_no_tempo_keeps_every_ball_the_rehearsal_moves_the_dwell_alone():
-    """147 drops a ball within 2.6 s at every tempo of the first four rounds and keeps them all with its dwell
+    """714 drops a ball within 3.9 s at every tempo of the first four rounds and keeps them all with its dwell
     20 ms longer at its own beat (juggle_rehearsal.dwells), with the feed-forward ahead: the fifth round."""
-    result = bake(seconds=4.0, pattern="147")
+    result = bake(seconds=4.0, pattern="714")
     tried = result.meta["rehearsal"]
     own, kept = tried[0], tried[-1]
-    assert all(q["first_miss"] < 2.6 for q in tried[:-1]) and kept["first_miss"] is None
+    assert all(q["first_miss"] < 3.9 for q in tried[:-1]) and kept["first_miss"] is None
     assert len({(q["beat"], q["dwell"]) for q in tried[:-1]}) > 1     # the tempos were tried first
     assert kept["beat"] == own["beat"] and kept["dwell"] == pytest.approx(own["dwell"] + 0.02)
     assert kept["feed_forward"] == "ahead" and "avoidance" not in kept
@@ -666,6 +670,37 @@ def test_collision_avoidance_as_the_carry_is_planned_gives_the_move_the_whole_ca
         off[early] = _first_release_off(scn, 6)
     assert abs(off[True][0]) < 0.15 and abs(off[False][0]) > 0.3
     assert np.linalg.norm(off[True]) < 0.5 * np.linalg.norm(off[False])
+
+
+def test_a_hand_resting_its_ball_moves_it_while_it_waits_where_avoidance_moves_the_throw():
+    """37's first 7, thrown from rest by the left hand at 0.56 s, clears a ball in the air only three radii
+    forward. Moved at its push (about 0.12 s) it left 0.32 m/s off its line along x, came down 25 cm in
+    front of the catching hand, and every ball was dropped within 3 s. The resting hand looks while it
+    waits (juggle_hand.Hand._look_while_resting) and carries the ball to the moved push's bottom, so the
+    push stays straight."""
+    s = juggle.Settings(seconds=1.0, pattern="37").resolved()
+    scn = juggle._build(s, [(jp.resolve("37"), s.seconds)])
+    left, moved = scn.controller.hands[0], []
+    look = left._look_while_resting
+
+    def logged(t):
+        look(t)
+        moved.append((t, left.rest_shift))
+    left._look_while_resting = logged
+    off = _first_release_off(scn, 7)
+    assert any(t < 0.4 and shift == pytest.approx(3 * juggle.BALL_RADIUS) for t, shift in moved)
+    assert abs(off[0]) < 0.1
+    avoided = [e for e in kinds(simulate(juggle._build(s, [(jp.resolve("37"), s.seconds)])), "avoid")
+               if e["t"] == pytest.approx(0.56)]
+    assert len(avoided) == 1     # logged once, however often the hand looked
+
+
+def test_37_keeps_every_ball_with_its_throws_from_rest_moved_while_the_hand_waits():
+    """With every 7 moved at its push, no try of 37's rehearsal kept its balls past 2.74 s (the first 7 came
+    down at 2.1 s). Now one does (its fifth round's, at a dwell 40 ms longer, over 30 s too)."""
+    result = bake(seconds=4.0, pattern="37")
+    assert result.meta["rehearsal"][-1]["first_miss"] is None
+    assert not kinds(result, "drop") and not kinds(result, "collision")
 
 
 def _first_release_off(scn, value):

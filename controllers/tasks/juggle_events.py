@@ -28,7 +28,7 @@ class Recorder:
         self._vel = None
         self._fall = float(G[2] * ctrl.dt)         # a free ball's change of vertical velocity in one tick
         self._seen_transitions = 0
-        self.avoidances = 0
+        self._avoided = set()    # (release time, ball) of each throw avoidance has moved, logged once
 
     def hold(self, ball, hand, t=0.0):
         self.holder[ball] = hand
@@ -89,8 +89,11 @@ class Recorder:
         return "missed" if t > t_catch + MISS_AFTER else "waiting"
 
     def avoided(self, t, ball):
-        self.avoidances += 1
-        self._event(t, "avoid", ball=int(ball))
+        """Log that avoidance moved the throw of `ball` at `t`, once however often it looks (a hand resting
+        its ball looks at every throw, juggle_hand.Hand._look_while_resting, and its push again)."""
+        if (t, ball) not in self._avoided:
+            self._avoided.add((t, ball))
+            self._event(t, "avoid", ball=int(ball))
 
     def _event(self, t, kind, **fields):
         self.events.append({"t": round(float(t), 6), "kind": kind, **fields})

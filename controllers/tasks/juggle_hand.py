@@ -8,7 +8,8 @@
 - decelerate and accelerate (ball in hand): one quintic from the catch to the release, which reverses
   the ball's fall and delivers the throw's velocity at the release point on the beat, the palm falling
   there with gravity's acceleration so the ball leaves it at once; it is split where its vertical
-  velocity changes sign. Entering accelerate, collision avoidance checks the throw.
+  velocity changes sign. Entering accelerate, collision avoidance checks the throw; a hand resting its
+  ball for a throw from rest checks it while it waits too, and carries the ball to the moved push's start.
 - follow: the finger and thumb, opening since just before the release (Grip.lead), are clear of the
   ball, and the hand follows it for 0.05 s in x and y while it slows in z, so nothing touches it.
 Phase correction is in the dwell: whenever the ball is caught, the carry ends on the beat's own time,
@@ -38,6 +39,7 @@ REST_MOVE = 0.25      # s to carry a held ball to its rest point
 REST_ACCEL_MAX = 20.0  # m/s^2: the hardest a caught ball is stopped and moved on its way to rest
 REST_BACK = 0.04      # m: the rest point is nearer the body than the release (the low hand reaches less)
 REST_VZ = 2.6         # m/s: a typical throw, for the rest point of a ball held with no throw decided
+LOOK_MARGIN = 0.03    # s: a hand resting its ball stops looking for balls to clear this long before its push
 MIN_SPEED = 0.3       # m/s: the least vertical speed counted in sharing the dwell
 LONG_DWELL = 1.3      # x the pattern's dwell: a longer hold rests the ball in between
 MEET_FULL = 0.16      # s: a meet at least this long matches the ball's velocity in full
@@ -114,6 +116,9 @@ class Hand:
         self.value = None        # the throw it will make on beat k
         self.t_catch = self.t_split = self.t_release = self.t_end = np.inf
         self.rested = False   # whether the coming throw starts from rest
+        self.rest_release = None  # a throw from rest's release before collision avoidance moves it
+        self.rest_shift = 0.0     # how far collision avoidance has moved it in x while the hand rests
+        self._rest_seen = None    # the balls' release times when the resting hand last looked
         self.target = None       # (t, palm position, velocity) of the planned catch
         self.caught = self.throwing = False
         self.t_decide = np.inf
@@ -148,6 +153,9 @@ class Hand:
 
     # ------------------------------------------------------------------ every tick
     def tick(self, t, t_next):
+        if (self.rested and self.throwing and self.machine.current == "decelerate"
+                and t_next < self.t_split - LOOK_MARGIN):
+            self._look_while_resting(t)
         self.obs["t"] = t_next
         state = self.machine.step(self.obs, t)
         if state is not None:
@@ -303,6 +311,7 @@ class Hand:
     def _decide(self, t, from_catch=False, from_rest=False):
         """Commit the throw on beat k: a hold (2) rests the ball; a throw plans the carry to the release."""
         t0 = self.t_catch if from_catch else t
+        self.rest_shift, self._rest_seen = 0.0, None
         value = self.program.commit(self.k, t)
         slot = self.program.slot(self.k)
         self.value, self.throwing, self.t_split = value, value not in (0, 2), np.inf
@@ -319,8 +328,8 @@ class Hand:
         promised = t_throw - slot.catch_time if slot.catch_time is not None else 0.0
         if from_rest or t_throw - t0 > LONG_DWELL * max(self.program.patterns[slot.pattern].dwell, promised):
             # thrown from rest: released where one push from the rest point ends (jp._heights for a held ball)
-            self.release = self.ctrl.release_state(self.side, slot, self._rest_release(), t_throw=t_throw,
-                                                   rested=True)
+            self.release = self.rest_release = self.ctrl.release_state(self.side, slot, self._rest_release(),
+                                                                       t_throw=t_throw, rested=True)
             self.rested = True
             self.t_split = t_throw - self._push(self.release[1][2])
             self._rest(t0, self.release[1], self.t_split)
@@ -396,7 +405,7 @@ class Hand:
         """Where a throw of velocity v starts from rest: one push (jp.rest_push) back along v from the
         release, so the push is straight (a pass from rest does not swing out first to come back)."""
         x, y, z = self._rest_release()
-        return np.array([x - REST_BACK, y, z]) - 0.5 * np.asarray(v) * self._push(v[2])
+        return np.array([x + self.rest_shift - REST_BACK, y, z]) - 0.5 * np.asarray(v) * self._push(v[2])
 
     def _rest_release(self):
         """Where beat k's throw is released when it is thrown from rest (whatever the ball arrived by)."""
@@ -422,6 +431,30 @@ class Hand:
                    float(np.sqrt(5.77 * np.abs(rest - p0).max() / REST_ACCEL_MAX)))
         self.seg = Quintic(t0, t0 + move, p0, v0, a0, rest, np.zeros(3), np.zeros(3))
         self.ctrl.plan(self.side, self.seg, t0)
+
+    def _look_while_resting(self, t):
+        """Collision avoidance for a throw from rest, while the hand rests: at the first tick and again
+        whenever a ball has been thrown since, and until LOOK_MARGIN before the push. Where it moves the
+        release, the ball is carried to the moved push's bottom, so the push itself stays straight; the
+        push looks once more (_enter_accelerate) for balls thrown after the last look.
+
+        Why: a push from rest is short (about 0.12 s for a 7, jp.rest_push). Moved three radii forward at
+        its push, 37's first 7 left 0.32 m/s off its line along x, came down 25 cm in front of the catching
+        hand, and no try of 37's rehearsal kept its five balls past 2.74 s; moved while the hand waited, it
+        left 0.07 m/s off, and 37 keeps every ball for 30 s. (Moved once, as the rest was planned, it saw
+        only the balls already in the air then, and changed no siteswap.)"""
+        seen = tuple(self.ctrl.released)
+        if seen == self._rest_seen:
+            return
+        self._rest_seen = seen
+        slot = self.program.slot(self.k)
+        shift = self.ctrl.avoid(self.side, slot, self.rest_release)
+        if shift == self.rest_shift:
+            return
+        self.rest_shift = shift
+        self.release = self.ctrl.release_state(self.side, slot, self.rest_release[0], shift, self.t_release,
+                                               rested=True)
+        self._rest(t, self.release[1], self.t_split)
 
     # ------------------------------------------------------------------ accelerate, follow
     def _enter_accelerate(self, t):

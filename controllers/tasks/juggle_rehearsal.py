@@ -43,7 +43,9 @@ from . import juggle_patterns as jp
 TEMPOS = (0.0, -0.02, 0.02, -0.04)   # s added to the default beat and dwell, in the order tried
 #: s added in the third round, after TEMPOS at both feed-forwards: 40 ms slower kept 17, 71, 1623 (and its
 #: rotations) and 5313, where 60 and 80 ms faster kept none (since the scoop turns up within the arm's reach,
-#: juggle_hand.REACH_DIP, those keep their balls in the first two rounds, and 1344 and 3441 in this one)
+#: juggle_hand.REACH_DIP, those keep their balls in the first two rounds, and 1344 and 3441 kept theirs in this
+#: one until a hand resting its ball looked for balls to clear while it waited, juggle_hand.Hand._look_while_resting:
+#: now at their own tempo)
 SLOWER = (0.04,)
 #: s added to the dwell alone (the beat kept), in the order tried, in the fifth round, after all of the others:
 #: a shorter dwell leaves the empty hand longer for its next catch and the balls fly longer; a longer one gives

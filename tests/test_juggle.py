@@ -1,4 +1,6 @@
 """The juggler: the model's contract, a cascade and a fountain that keep going, determinism, bad input."""
+from dataclasses import replace
+
 import mujoco
 import numpy as np
 import pytest
@@ -701,6 +703,32 @@ def test_37_keeps_every_ball_with_its_throws_from_rest_moved_while_the_hand_wait
     result = bake(seconds=4.0, pattern="37")
     assert result.meta["rehearsal"][-1]["first_miss"] is None
     assert not kinds(result, "drop") and not kinds(result, "collision")
+
+
+def test_a_hand_reads_a_balls_flight_only_once_it_flies_to_that_hands_catch():
+    """A ball's flight tells a hand where to meet it only for the catch it was thrown to: each ball in the
+    air at the start flies to its own beat, and a hand waiting for it on a later beat aims at that beat's
+    nominal catch until the ball is thrown there."""
+    scn = juggle.scenario(juggle.Settings(seconds=1.0, pattern="0156"))
+    ctrl, prog = scn.controller, scn.controller.program
+    assert ctrl.bound
+    for ball, beat in ctrl.bound.items():
+        assert ctrl.predict(ball, prog.slot(beat)) is not None
+        assert ctrl.predict(ball, prog.slot(beat + 2)) is None
+
+
+def test_a_pass_committed_while_its_ball_comes_down_is_met_where_the_pass_goes():
+    """In 0156 the left hand catches its 6 and passes it on as a 1 to the right hand, idle since its 0. The
+    right hand learns the ball is coming the tick the left hand's catch commits the pass, before the ball is
+    seen seated; it read the ball's flight then, the 6 still falling into the left hand, met it there, gave
+    it up as missed, and the pass landed at 7.8 s on a hand that no longer waited for it (dropped at 9.03 s;
+    0156's beat, its dwell 20 ms longer, the first way). The flight is read only once the ball flies there."""
+    s = juggle.Settings(seconds=10.0, pattern="0156").resolved()
+    result = simulate(juggle._build(s, [(replace(jp.resolve("0156"), dwell=0.2), s.seconds)]))
+    assert not kinds(result, "drop") and not kinds(result, "collision")
+    passes = [e for e in kinds(result, "throw") if 7.5 < e["t"] < 7.6]
+    assert passes and any(c["ball"] == passes[0]["ball"] and c["hand"] != passes[0]["hand"]
+                          and c["t"] < passes[0]["t"] + 0.4 for c in kinds(result, "catch"))
 
 
 def _first_release_off(scn, value):

@@ -190,6 +190,7 @@ def start(model, data, ctrl, geo):
         _place(model, data, ctrl, ball, flight(p0, v0, tau, dt), v0 + np.array([0, 0, -9.81]) * tau)
         ctrl.planned[ball] = (thrown.t, p0, v0)
         ctrl.released[ball] = thrown.t
+        ctrl.bound[ball] = target.k
         ctrl.rec.catch_due[ball] = target.catch_time
     mujoco.mj_forward(model, data)
     bias = data.qfrc_bias[ctrl.arm_dof]

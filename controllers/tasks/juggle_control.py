@@ -82,6 +82,7 @@ class JuggleController:
         self.fit = ParabolaFit(FIT_SAMPLES, control_dt, self.step_dt)
         self.released = [-np.inf] * n_balls           # when each ball last left a hand
         self.planned = {}                             # ball: (t, p, v) of its planned flight
+        self.bound = {}                               # ball: the beat its flight lands on (a catch for it)
         self.rec = Recorder(n_balls, model, self)
         self.events = self.rec.events
         # ahead: a scratch copy of the state for the feed-forward, whose qacc holds the arms' planned
@@ -272,8 +273,17 @@ class JuggleController:
 
     def predict(self, ball, slot):
         """(catch time, ball centre, ball velocity) where the hand is to meet the ball for `slot`, from where
-        it is seen to fly. Plain floats: this runs every tick of every meet."""
-        if self.rec.holder[ball] >= 0:
+        it is seen to fly; None for a ball in a hand or not yet on its way to this catch (`bound`), which the
+        hand meets at the catch as planned until it is thrown there. Plain floats: this runs every tick of
+        every meet.
+
+        A hand's catch commits its next throw before the recorder sees the ball seated: in 0156 the left hand
+        caught a 6 to pass it on as a 1, and the right hand, idle since its 0, read the 6's flight into the
+        left hand as the pass's, met it there, gave the ball up as missed, and the pass landed on it 0.4 s
+        later and fell off. Of the 358 siteswaps of up to four throws that repeat no shorter one (30 s, with
+        the rehearsal), 324 keep every ball at 1.75 m instead of 316 (the rotations of 0156 and 0174), none
+        fewer; the cascade, shower, fountain, 441, 531 and the issue's schedule juggle as before, bit for bit."""
+        if self.rec.holder[ball] >= 0 or self.bound.get(ball) != slot.k:
             return None
         seen = self.seen(ball)
         if seen is None:
@@ -394,6 +404,7 @@ class JuggleController:
         lift = np.array([0.0, 0.0, SEAT])
         self.planned[ball] = (t, release[0] + lift, release[1])
         self.released[ball] = t
+        self.bound[ball] = slot.k + slot.value
         target = self.program.slot(slot.k + slot.value)
         self.rec.thrown(t, ball, side, target.catch_time)
 

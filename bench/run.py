@@ -196,7 +196,8 @@ def main():
               f"mj_step replaying the same controls; {r['real_time_factor']:.0f}x real time", flush=True)
     b = bake_rates()
     out["bake"] = b
-    print(f"bake: whole bake (rig and keys) {b['whole_bake_s']:.3f} s; keys {b['keys_per_s']:.0f} keys/s; {b['vs_keyframe_insert']:.0f}x keyframe_insert, "
+    print(f"bake: whole bake (rig and keys) {b['whole_bake_s']:.3f} s; keys {b['keys_per_s']:.0f} keys/s; "
+          f"{b['vs_keyframe_insert']:.0f}x keyframe_insert, "
           f"{b['vs_nla_bake']:.0f}x nla.bake, {b['vs_raw_foreach_set']:.2f} of raw foreach_set", flush=True)
     c = click_to_keys()
     out["simulate_swing"] = c

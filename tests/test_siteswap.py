@@ -229,7 +229,8 @@ def _closest_same_hand_sixes(p):
     start, end = np.array(jp.release_point(p, right, 6, 6)), np.array(jp.catch_point(p, right, 6, 6))
     v = throw_velocity(start, end, flight, 0.001)
     taus = np.linspace(2 * p.beat, flight, 400)    # both in the air: from the second one's release
-    return np.linalg.norm(flight_at(start, v, taus, 0.001) - flight_at(start, v, taus - 2 * p.beat, 0.001), axis=1).min()
+    apart = flight_at(start, v, taus, 0.001) - flight_at(start, v, taus - 2 * p.beat, 0.001)
+    return np.linalg.norm(apart, axis=1).min()
 
 
 def test_sixes_a_hand_throws_two_beats_apart_pass_clear_of_each_other(monkeypatch):

@@ -72,7 +72,8 @@ OPTIONS = [
 
 def parse_schedule(text, dwell=None, flight=None):
     """[(Pattern, seconds)] from "name:seconds,..."; every pattern with the same number of balls."""
-    allowed = 'patterns with durations, e.g. "cascade:15,shower:15,fountain:15" (cascade, shower, fountain or siteswaps)'
+    allowed = ('patterns with durations, e.g. "cascade:15,shower:15,fountain:15" '
+               '(cascade, shower, fountain or siteswaps)')
     out = []
     for part in str(text).split(","):
         name, sep, dur = part.strip().partition(":")

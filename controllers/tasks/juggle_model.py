@@ -109,12 +109,14 @@ def _torso(spec, rig, human):
     set_inertia(torso, trunk_mass, (0, 0, 1.2), (1.6, 1.6, 0.4))
     hip, shoulder = 0.53 * h, SHOULDER_HEIGHT * h
     mid = 0.5 * (hip + shoulder)
-    add_geom(rig, torso, Shape("ellipsoid", (0.10 * h / 1.75, 0.17 * h / 1.75, 0.5 * (shoulder - hip) + 0.03), (0, 0, mid)))
+    add_geom(rig, torso, Shape("ellipsoid", (0.10 * h / 1.75, 0.17 * h / 1.75, 0.5 * (shoulder - hip) + 0.03),
+                               (0, 0, mid)))
     add_geom(rig, torso, Shape("ellipsoid", (0.10 * h / 1.75, 0.085 * h / 1.75, 0.065 * h), (0, 0, 0.936 * h - 0.02)))
     for y in (-1, 1):
         leg = 0.5 * (hip - 0.039 * h)
-        add_geom(rig, torso, Shape("cone", (0.075 * h / 1.75, 0.045 * h / 1.75, leg), (0, 0.09 * y * h / 1.75, hip - leg)))
-        add_geom(rig, torso, Shape("box", (0.13 * h / 1.75, 0.045 * h / 1.75, 0.03), (0.06, 0.09 * y * h / 1.75, 0.03)))
+        side = 0.09 * y * h / 1.75
+        add_geom(rig, torso, Shape("cone", (0.075 * h / 1.75, 0.045 * h / 1.75, leg), (0, side, hip - leg)))
+        add_geom(rig, torso, Shape("box", (0.13 * h / 1.75, 0.045 * h / 1.75, 0.03), (0.06, side, 0.03)))
     rig.characters[CHARACTER].append("torso")
     return torso
 

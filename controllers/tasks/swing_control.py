@@ -6,8 +6,8 @@ ahead-backward share the laws of their neighbours and only stop false transition
 The swing's phase is read from the line between the pivot and the whole system's centre of mass, a clean
 signal (the top rod whips against the lower rod). Each lean starts once the swing has climbed past
 `ANTICIPATE` of the last amplitude on that side and, being slow, lands at the extreme; no state is left
-for an extreme within `MIN_DWELL` of entering it, nor within `START_DWELL` of the release. Coasting settles into the middle of
-the two postures and holds it; pumping resumes at once in the phase the swing is in.
+for an extreme within `MIN_DWELL` of entering it, nor within `START_DWELL` of the release. Coasting settles
+into the middle of the two postures and holds it; pumping resumes at once in the phase the swing is in.
 """
 import math
 
@@ -98,10 +98,14 @@ class SwingController:
         # half-cycle in progress, and the first extremes after a coast must already gain
         resume = lambda o: o["command"] == "pump"
         from_coast = [
-            Transition("coast", "ahead_forward", lambda o: resume(o) and o["phi"] >= 0 and o["phidot"] >= 0, "user: pump"),
-            Transition("coast", "ahead_backward", lambda o: resume(o) and o["phi"] >= 0 and o["phidot"] < 0, "user: pump"),
-            Transition("coast", "behind_backward", lambda o: resume(o) and o["phi"] < 0 and o["phidot"] < 0, "user: pump"),
-            Transition("coast", "behind_forward", lambda o: resume(o) and o["phi"] < 0 and o["phidot"] >= 0, "user: pump"),
+            Transition("coast", "ahead_forward", lambda o: resume(o) and o["phi"] >= 0 and o["phidot"] >= 0,
+                       "user: pump"),
+            Transition("coast", "ahead_backward", lambda o: resume(o) and o["phi"] >= 0 and o["phidot"] < 0,
+                       "user: pump"),
+            Transition("coast", "behind_backward", lambda o: resume(o) and o["phi"] < 0 and o["phidot"] < 0,
+                       "user: pump"),
+            Transition("coast", "behind_forward", lambda o: resume(o) and o["phi"] < 0 and o["phidot"] >= 0,
+                       "user: pump"),
         ]
         return Machine("pump", states, to_coast + pump + from_coast, initial=PHASES[0])
 

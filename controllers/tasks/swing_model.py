@@ -116,8 +116,8 @@ def _child(spec, rig, lower, human, grip):
     # the arms move the upper body about the seat (the loop is closed at the rope), so their servos are
     # tuned to that load; every other joint to the limb beyond it
     upper_body = ["pelvis", "torso", "head"]
-    distal = {"waist": ["torso", "head"], "shoulder": upper_body, "elbow": upper_body, "wrist": ["hand"], "hip": ["thigh", "shank", "foot"],
-              "knee": ["shank", "foot"], "ankle": ["foot"]}
+    distal = {"waist": ["torso", "head"], "shoulder": upper_body, "elbow": upper_body, "wrist": ["hand"],
+              "hip": ["thigh", "shank", "foot"], "knee": ["shank", "foot"], "ankle": ["foot"]}
     gains = {}
     for joint, (kind, wn, zeta) in SERVOS.items():
         limbs = 1 if joint == "waist" else LIMBS

@@ -257,7 +257,8 @@ class Pilot:
         self.sidebar_to_top()
         if "swing" not in self.found["sections"]:
             raise Failure(f"no 'Simulate Swing' button found by hovering; sections found: {sections}")
-        missing = [f for f in ("schedule", "start_angle", "seconds") if f not in self.found["sections"]["swing"]["fields"]]
+        fields = self.found["sections"]["swing"]["fields"]
+        missing = [f for f in ("schedule", "start_angle", "seconds") if f not in fields]
         if missing:
             raise Failure(f"the Swing section lacks the fields {missing}: {self.found['sections']['swing']}")
         tasks = self.args.tasks.split(",") if self.args.tasks else []
@@ -399,15 +400,17 @@ class Pilot:
     def step_undo(self):
         self.screen.key("ctrl+z", *self.viewport_point())
 
+        restored = ("objects", "actions", "frame_start", "frame_end")
+
         def undone():
             now = self.blender.ask("dump")
-            return now if not compare(self.before_bake, now, ("objects", "actions", "frame_start", "frame_end")) else None
+            return now if not compare(self.before_bake, now, restored) else None
         try:
             undone_dump = wait_until("one Ctrl+Z to restore the scene of before the bake", undone, 20, 0.2)
         except Failure:
             now = self.dump("after-undo.json")
             raise Failure("after one Ctrl+Z the scene is not as before the bake: "
-                          + "; ".join(compare(self.before_bake, now, ("objects", "actions", "frame_start", "frame_end"))))
+                          + "; ".join(compare(self.before_bake, now, restored)))
         self.save_json("after-undo.json", undone_dump)
         diffs = compare(self.before_bake, undone_dump, ("collections", "settings"))
         if diffs:
@@ -538,15 +541,17 @@ def judge_bake(before, baked):
         elif act["frame_range"] != [baked["frame_start"], baked["frame_end"]]:
             problems.append(f"{name}'s action {ob['action']} keys frames {act['frame_range']}, "
                             f"the scene {baked['frame_start']}-{baked['frame_end']}")
-    moved = sorted({k.split(":")[2] for k in baked.get("poses", {})
-                    if k.startswith(f"{POSE_FRAMES[0]}:")
-                    and baked["poses"][k] != baked["poses"].get(k.replace(f"{POSE_FRAMES[0]}:", f"{POSE_FRAMES[2]}:", 1))})
+    first, last = f"{POSE_FRAMES[0]}:", f"{POSE_FRAMES[2]}:"
+    poses = baked.get("poses", {})
+    moved = sorted({k.split(":")[2] for k in poses
+                    if k.startswith(first) and poses[k] != poses.get(k.replace(first, last, 1))})
     if rigs and not moved:
         problems.append(f"no bone moves between frames {POSE_FRAMES[0]} and {POSE_FRAMES[2]}")
     animated = [n for n in new if baked["objects"][n]["action"]]
     summary = (f"{len(new)} new objects ({len(animated)} animated), rigs "
                + ", ".join(f"{n} ({o['bones']} bones, action {o['action']}: "
-                           f"{baked['actions'][o['action']]['keyframes']} keys)" for n, o in rigs.items() if o["action"])
+                           f"{baked['actions'][o['action']]['keyframes']} keys)"
+                           for n, o in rigs.items() if o["action"])
                + f", frames {baked['frame_start']}-{baked['frame_end']}, {len(moved)} bones move")
     return problems, summary
 

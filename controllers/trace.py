@@ -57,8 +57,9 @@ class TraceRecorder:
         self.xquat[i] = self._xquat
         if self._sensors is not None:
             self.sensordata[i] = self._sensors
-        for name, value in signals().items():
-            self.signals[name][i] = value
+        if self.signals:   # signals a controller derives after the run are not read here
+            for name, value in signals().items():
+                self.signals[name][i] = value
         for m, column in self._machine_columns:
             column[i] = m.index
         self.count += 1

@@ -34,16 +34,22 @@ def _knee(geo):
 def solve(geo, palm, side):
     """Joint angles (N, 5): shoulder flex, abduction, rotation, elbow, wrist, for palm centres (N, 3).
 
-    `side` is 0 for the left arm, 1 for the right. Written on coordinate arrays (one numpy call per
-    component) because it runs on every planned trajectory.
+    `side` is 0 for the left arm, 1 for the right. Written on (3, N) coordinate arrays, a vector's three
+    components in one numpy call, because it runs on every planned trajectory: each component goes through
+    the same IEEE operations, in the same order, as written out one coordinate at a time.
     """
-    p = np.asarray(palm, dtype=float).reshape(-1, 3)
-    sx, sy, sz = geo.shoulder
-    rx, ry, rz = p[:, 0] - sx, (-p[:, 1] if side == 0 else p[:, 1]) - sy, p[:, 2] - sz
-    flat = np.sqrt(rx * rx + ry * ry)
-    wx, wy, wz = rx - geo.palm_reach * rx / flat, ry - geo.palm_reach * ry / flat, rz - geo.palm_lift
-    d = np.sqrt(wx * wx + wy * wy + wz * wz)
-    nx, ny, nz = wx / d, wy / d, wz / d
+    p = np.array(np.asarray(palm, dtype=float).reshape(-1, 3).T, order="C")   # a copy, mirrored in place
+    if side == 0:
+        p[1] = -p[1]
+    r = p - np.asarray(geo.shoulder, dtype=float)[:, None]
+    rr = r * r
+    flat = np.sqrt(rr[0] + rr[1])
+    w = np.empty_like(r)
+    w[:2] = r[:2] - geo.palm_reach * r[:2] / flat
+    w[2] = r[2] - geo.palm_lift
+    ww = w * w
+    d = np.sqrt(ww[0] + ww[1] + ww[2])
+    n = w / d
     d = np.maximum(d, abs(geo.upper - geo.fore) + 1e-3)
     # out of reach the wrist stops short, but smoothly: a hard stop puts a kink in the joint path, whose
     # planned acceleration then saturates the shoulder (a hand that drops low after a pass)
@@ -52,24 +58,29 @@ def solve(geo, palm, side):
     a = (d * d + geo.upper ** 2 - geo.fore ** 2) / (2 * d)
     rho = np.sqrt(np.maximum(geo.upper ** 2 - a * a, 0.0))
     # e: the unit vector normal to n in the vertical plane through n, pointing up
-    ex, ey, ez = -nz * nx, -nz * ny, 1.0 - nz * nz
-    en = np.sqrt(ex * ex + ey * ey + ez * ez)
-    ex, ey, ez = ex / en, ey / en, ez / en
+    e = np.empty_like(n)
+    e[:2] = -n[2] * n[:2]
+    e[2] = 1.0 - n[2] * n[2]
+    ee = e * e
+    e /= np.sqrt(ee[0] + ee[1] + ee[2])
     # upper arm u (shoulder to elbow) and forearm f (elbow to wrist), both unit
-    ux, uy, uz = (a * nx - rho * ex) / geo.upper, (a * ny - rho * ey) / geo.upper, (a * nz - rho * ez) / geo.upper
-    fx, fy, fz = (d * nx - a * nx + rho * ex) / geo.fore, (d * ny - a * ny + rho * ey) / geo.fore, \
-        (d * nz - a * nz + rho * ez) / geo.fore
-    cos_e = np.clip(ux * fx + uy * fy + uz * fz, -1.0, 1.0)
+    an, re = a * n, rho * e
+    u = (an - re) / geo.upper
+    f = (d * n - an + re) / geo.fore
+    uf = u * f
+    cos_e = np.clip(uf[0] + uf[1] + uf[2], -1.0, 1.0)
     sin_e = np.sqrt(1.0 - cos_e * cos_e)
     q_elbow = np.arccos(cos_e)
     # the upper arm's frame: z = -u, x = f's part normal to u, y = z cross x
-    xx, xy, xz = (fx - cos_e * ux) / sin_e, (fy - cos_e * uy) / sin_e, (fz - cos_e * uz) / sin_e
-    zx, zy, zz = -ux, -uy, -uz
-    yy = zz * xx - zx * xz
+    x = (f - cos_e * u) / sin_e
+    z = -u
+    yy = z[2] * x[0] - z[0] * x[2]
     # R = Ry(a) Rx(b) Rz(c) with a = -flex, b = -abd, c = rot (the right arm's axes -y, -x, +z)
-    b = np.arcsin(np.clip(-zy, -1.0, 1.0))
-    a_ = np.arctan2(zx, zz)
-    c = np.arctan2(xy, yy)
+    out = np.empty((len(cos_e), 5))
+    out[:, 0] = -np.arctan2(z[0], z[2])
+    out[:, 1] = -np.arcsin(np.clip(-z[1], -1.0, 1.0))
+    out[:, 2] = np.arctan2(x[1], yy)
+    out[:, 3] = q_elbow
     # forearm frame R_ua Ry(-q_elbow): its x and z axes' heights set the wrist angle that levels the palm
-    q_wrist = np.arctan2(-sin_e * xz + cos_e * zz, cos_e * xz + sin_e * zz)
-    return np.column_stack([-a_, -b, c, q_elbow, q_wrist])
+    out[:, 4] = np.arctan2(-sin_e * x[2] + cos_e * z[2], cos_e * x[2] + sin_e * z[2])
+    return out

@@ -115,7 +115,8 @@ def _need_bpy(option):
 
 def _progress(fraction, stage="simulating"):
     """A line on stderr per percent of the stage now running: "simulating: N%", and before it, for a
-    juggler rehearsing its tempo, "rehearsing tempo K of M: N%" (at a timing given, "rehearsing try K of 4")."""
+    juggler rehearsing its tempo, "rehearsing tempo K of M: N%" (at a timing given, "rehearsing try K of 4";
+    for a schedule, "rehearsing try K of M")."""
     line = f"{stage}: {int(fraction * 100)}%"
     if line != getattr(_progress, "last", None):
         _progress.last = line

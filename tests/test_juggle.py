@@ -267,8 +267,9 @@ def _release_errors(scn, value):
 
 
 def test_a_default_timing_that_keeps_its_balls_stays_and_a_timing_given_is_kept():
-    """Only a default timing's tempo is rehearsed; at a timing the user gave, a dwell and flight or a
-    schedule, only the juggler's ways are (juggle_rehearsal.WAYS), at that timing."""
+    """Only a default timing's tempo is rehearsed; at a timing the user gave, a dwell and flight, only the
+    juggler's ways are (juggle_rehearsal.WAYS), at that timing; a schedule that keeps every ball in the
+    first way at its patterns' timings juggles there."""
     from active_motion.controllers.tasks import juggle_rehearsal as rehearsal
 
     own = juggle.scenario(juggle.Settings(seconds=12.0, pattern="cascade"))
@@ -286,6 +287,28 @@ def test_a_default_timing_that_keeps_its_balls_stays_and_a_timing_given_is_kept(
         assert options[0] == jp.resolve(name)
         for q in options:
             jp.check_timing(q, "--pattern")
+
+
+def test_a_schedule_at_its_patterns_own_timings_is_rehearsed_at_tempos_after_its_ways():
+    """A 1.6 m juggler drops a ball in the shower 2 s after its switch from the cascade, in each of the
+    juggler's ways at the patterns' own timings; every pattern's beat and dwell 20 ms longer, with the
+    feed-forward ahead, keeps every ball: the bake juggles that, and says so. Given a dwell of the user's, a
+    schedule is tried in the ways alone."""
+    from active_motion.controllers.tasks import juggle_rehearsal as rehearsal
+
+    result = bake(seconds=8.0, schedule="cascade:3,shower:5", height=1.6)
+    tried = result.meta["rehearsal"]
+    assert len(tried) > 4 and all("tempo" not in q and q["first_miss"] is not None for q in tried[:4])
+    assert tried[-1] == {"tempo": 0.02, "first_miss": None, "feed_forward": "ahead"}
+    timing = {p["name"]: p for p in result.meta["pattern_timing"]}
+    for name in ("cascade", "shower"):
+        own = jp.resolve(name)
+        assert (timing[name]["beat"], timing[name]["dwell"]) == pytest.approx((own.beat + 0.02, own.dwell + 0.02))
+    assert not kinds(result, "drop") and not kinds(result, "collision") and kinds(result, "transition")
+    summary, _ = juggle.outcome(result.events, result.meta)
+    assert "with every pattern's beat and dwell 20 ms longer and the feed-forward ahead (the first try" in summary
+    patterns = [p for p, _ in juggle.parse_schedule("cascade:3,shower:5", 0.2)]
+    assert [step for step, _ in rehearsal._schedule_options(patterns, own_timing=False)] == [0.0] * 4
 
 
 def test_a_timing_given_is_juggled_in_the_first_way_that_keeps_every_ball_at_it():

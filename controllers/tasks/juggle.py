@@ -96,8 +96,9 @@ def parse_schedule(text, dwell=None, flight=None):
 
 def scenario(settings):
     """The juggle `settings` ask for, rehearsed first (juggle_rehearsal): a single pattern left at its default
-    timing juggles at the first tempo near it that keeps every ball, and a timing the user gave (a dwell, a
-    flight, a schedule) in the first of the juggler's ways that keeps every ball at it."""
+    timing juggles at the first tempo near it that keeps every ball, a timing the user gave (a dwell, a
+    flight) in the first of the juggler's ways that keeps every ball at it, and a schedule in the first of
+    those ways at its patterns' timings, or, at their own, at the first tempo near them."""
     return drive(scenario_steps(settings))
 
 
@@ -106,13 +107,20 @@ def scenario_steps(settings):
     s = settings.resolved()
     if s.schedule:
         plan = parse_schedule(s.schedule, s.dwell, s.flight)
-        _, way, tried = yield from rehearsal.rehearse(lambda _, way: _build(s, plan, **way), None, own_timing=False)
-        return _build(s, plan, tried, **way)
+        step, way, tried = yield from rehearsal.rehearse(
+            lambda step, way: _build(s, _shifted(plan, step), **way), None, s.dwell is None and s.flight is None,
+            schedule=[p for p, _ in plan])
+        return _build(s, _shifted(plan, step), tried, **way)
     pattern = jp.resolve(s.pattern, s.dwell, s.flight)
     own_timing = s.dwell is None and s.flight is None
     pattern, way, tried = yield from rehearsal.rehearse(lambda p, way: _build(s, [(p, s.seconds)], **way), pattern,
                                                         own_timing)
     return _build(s, [(pattern, s.seconds)], tried, **way)
+
+
+def _shifted(plan, step):
+    """A schedule's plan with `step` seconds added to every pattern's beat and dwell (rehearsal.shifted)."""
+    return [(rehearsal.shifted(p, step), seconds) for p, seconds in plan]
 
 
 def _build(s, plan, rehearsed=(), ahead=False, avoid_early=False):

@@ -178,11 +178,14 @@ def _rehearsed_ways(tried):
 
 
 def _way(tried):
-    """How a rehearsal's try past the first round is told (juggle_rehearsal): its feed-forward ahead, its
-    collision avoidance early."""
-    ways = [said for key, value, said in (("feed_forward", "ahead", "the feed-forward ahead"),
-                                           ("avoidance", "carry", "collision avoidance as the carry is planned"))
-            if tried.get(key) == value]
+    """How a rehearsal's try past the first round is told (juggle_rehearsal): a schedule's tempo moved, its
+    feed-forward ahead, its collision avoidance early."""
+    step = tried.get("tempo")
+    ways = [f"every pattern's beat and dwell {abs(step) * 1000:.0f} ms {'longer' if step > 0 else 'shorter'}"] \
+        if step else []
+    ways += [said for key, value, said in (("feed_forward", "ahead", "the feed-forward ahead"),
+                                            ("avoidance", "carry", "collision avoidance as the carry is planned"))
+             if tried.get(key) == value]
     return " with " + " and ".join(ways) if ways else ""
 
 

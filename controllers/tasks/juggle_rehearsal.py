@@ -1,9 +1,11 @@
 """Rehearsal: the juggler tries a clip before the bake, at tempos near its own or, at a timing given, its ways.
 
-The paper's juggler juggles at the timing it is given, and so does this one where the user gives a dwell, a
-flight or a schedule: there it tries only its own ways (WAYS: the feed-forward at the tick's start or ahead,
-collision avoidance at the push or as the carry is planned, as in the rounds below) at that timing, and the
-bake juggles the first that kept every ball, else the one that kept them longest. Where the user gives neither
+The paper's juggler juggles at the timing it is given, and so does this one where the user gives a dwell or a
+flight: there it tries only its own ways (WAYS: the feed-forward at the tick's start or ahead, collision
+avoidance at the push or as the carry is planned, as in the rounds below) at that timing, and the bake
+juggles the first that kept every ball, else the one that kept them longest. A schedule is tried in those
+ways at its patterns' timings first, and where those are their own (no dwell or flight given), then at the
+tempos below, every pattern's beat and dwell moved together (_schedule_options). Where the user gives neither
 a dwell nor a flight, the pattern's default timing (juggle_patterns.resolve) is where the juggler starts, not
 a promise: it juggles the clip at it and, if a ball drops or two meet in the air, stops there and juggles it
 at each of TEMPOS in turn (the beat and the dwell moved together, so the empty hand's time moves by the same),
@@ -62,8 +64,18 @@ CHECK_EVENTS = 100
 def tempos(p, steps=TEMPOS):
     """Pattern p at each of `steps` that Shannon's theorem and the hands' time allow (TEMPOS: p itself
     first)."""
-    return _allowed(replace(p, beat=round(p.beat + step, 4), dwell=round(p.dwell + step, 4)) if step else p
-                    for step in steps)
+    return _allowed(shifted(p, step) for step in steps)
+
+
+def shifted(p, step):
+    """Pattern p with `step` seconds added to its beat and its dwell (p itself at 0)."""
+    return replace(p, beat=round(p.beat + step, 4), dwell=round(p.dwell + step, 4)) if step else p
+
+
+def schedule_steps(patterns, steps):
+    """The `steps` (s, none of them 0) that every one of a schedule's `patterns` allows as a tempo
+    (tempos)."""
+    return [step for step in steps if step and all(len(tempos(p, (step,))) == 1 for p in patterns)]
 
 
 def dwells(p, steps=DWELLS):
@@ -86,36 +98,62 @@ def _allowed(timings):
 WAYS = [{"ahead": ahead, "avoid_early": early} for early in (False, True) for ahead in (False, True)]
 
 
-def rehearse(build, pattern, own_timing=True):
+def rehearse(build, pattern, own_timing=True, schedule=None):
     """Generator: yields each try's Trial for the caller to run to its end (staged.drive, staged.Staged),
     and returns (pattern, way, tried): the tempo to juggle `pattern` at, how (`way`: whether with the
     feed-forward ahead, whether with collision avoidance early), and what each try did.
 
     `build(p, way)` makes the Scenario of the clip with pattern p, made `way` (keywords of juggle._build).
-    Where the user gave the timing (`own_timing` False: a dwell or a flight of their own, or a schedule,
-    whose `pattern` is None), the juggler keeps it and only the ways are tried (WAYS).
-    `tried` lists, per try, its beat, dwell (not for a schedule) and the time of its first drop or collision
-    (None: it kept every ball), with `"feed_forward": "ahead"` for a try with the feed-forward ahead and
-    `"avoidance": "carry"` for one with collision avoidance early."""
-    if own_timing:
+    Where the user gave the timing (`own_timing` False: a dwell or a flight of their own), the juggler keeps
+    it and only the ways are tried (WAYS).
+    A schedule (`schedule`: its Patterns; `pattern` None) is tried in the ways at its patterns' timings
+    first, and, where those are their own, then at each tempo the patterns all allow, every pattern's beat
+    and dwell moved together (_schedule_options): there `build(step, way)` takes the seconds added, and the
+    first item returned is that step.
+    `tried` lists, per try, its beat, dwell (for a schedule, the step as `tempo`, where not 0) and the time
+    of its first drop or collision (None: it kept every ball), with `"feed_forward": "ahead"` for a try with
+    the feed-forward ahead and `"avoidance": "carry"` for one with collision avoidance early."""
+    if schedule is not None:
+        options = _schedule_options(schedule, own_timing)
+    elif own_timing:
         options = [(q, {"ahead": ahead, "avoid_early": early}) for early in (False, True)
                    for steps in (TEMPOS, SLOWER) for ahead in (False, True) for q in tempos(pattern, steps)]
         options += [(q, way) for way in WAYS for q in dwells(pattern)]
     else:
         options = [(pattern, way) for way in WAYS]
-    what = "tempo" if own_timing else "try"
+    what = "tempo" if own_timing and schedule is None else "try"
     tried, best, best_miss = [], options[0], -1.0
     for k, (q, way) in enumerate(options):
         trial = Trial(build(q, way), f"rehearsing {what} {k + 1} of {len(options)}")
         yield trial
         miss = trial.first_miss()
-        timing = {"beat": q.beat, "dwell": q.dwell} if q is not None else {}
+        timing = {"tempo": q} if schedule is not None and q else {}
+        if schedule is None and q is not None:
+            timing = {"beat": q.beat, "dwell": q.dwell}
         tried.append({**timing, "first_miss": miss, **_marks(way)})
         if miss is None:
             return q, way, tried
         if miss > best_miss:
             best, best_miss = (q, way), miss
     return (*best, tried)
+
+
+def _schedule_options(patterns, own_timing):
+    """(step, way) of a schedule's tries: each of WAYS at its patterns' timings (step 0), then, at their own
+    timings, the rounds a pattern's tempos are tried in (rehearse), at the steps all its patterns allow.
+
+    The ways at its timings come first, so a schedule they keep juggles as it did before tempos were tried:
+    the issue's schedule keeps every ball in the first way at 1.65-2.2 m, and at 1.6 and 1.5 m dropped a
+    ball in the shower 2-3 s after its switch in every way (a pass struck the catching hand, come down on it
+    from its own 5), where the shower alone at 1.5 m keeps them only 40 ms slower, as its rehearsal found.
+    With the tempos too, the schedule keeps every ball 20 ms slower at 1.6 m and 40 ms slower at 1.5 m, both
+    with the feed-forward ahead."""
+    options = [(0.0, way) for way in WAYS]
+    if own_timing:
+        options += [(step, {"ahead": ahead, "avoid_early": early}) for early in (False, True)
+                    for steps in (TEMPOS, SLOWER) for ahead in (False, True)
+                    for step in schedule_steps(patterns, steps)]
+    return options
 
 
 def _marks(way):

@@ -164,6 +164,25 @@ def test_a_heavy_jugglers_fingers_close_at_the_same_pace_and_keep_the_showers_pa
     assert not kinds(result, "drop") and not kinds(result, "collision")
 
 
+def test_a_small_jugglers_dive_under_a_pass_moves_out_and_keeps_the_showers_passes(monkeypatch):
+    """A 1.4 m juggler's hands are closer together than a 1.75 m one's, and the ball is as big: diving
+    from its 5 to get under the pass's catch point, the right hand passed 7 cm from the pass coming across
+    and its palm came down on it (the shower at its own timing dropped it at 1.1 s). The dive moves out, away
+    from the pass, until the pass keeps jh.VIA_CLEAR from the seat, and the shower keeps every ball."""
+    gaps = []
+    dive_gap = jh._dive_gap
+
+    def recorded(seg, est, t_from):
+        gaps.append(dive_gap(seg, est, t_from)[0])
+        return gaps[-1], dive_gap(seg, est, t_from)[1]
+
+    monkeypatch.setattr(jh, "_dive_gap", recorded)
+    s = juggle.Settings(seconds=6.0, pattern="shower", height=1.4).resolved()
+    result = simulate(juggle._build(s, [(jp.resolve("shower"), s.seconds)]))
+    assert min(gaps) < 0.075 < jh.VIA_CLEAR   # as planned, the dive passed a pass this close
+    assert not kinds(result, "drop") and not kinds(result, "collision") and len(kinds(result, "catch")) >= 20
+
+
 def test_a_dwell_too_short_for_the_gentle_grip_takes_the_ball_quickly_and_keeps_it():
     """The gentle grip needs jh.GENTLE_DWELL to close and open again; in a shorter dwell the fingers snap
     shut (with the gentle grip this cascade rolled a ball to the cup's lip and dropped all three by 3 s)."""
@@ -290,13 +309,13 @@ def test_a_default_timing_that_keeps_its_balls_stays_and_a_timing_given_is_kept(
 
 
 def test_a_schedule_at_its_patterns_own_timings_is_rehearsed_at_tempos_after_its_ways():
-    """A 1.6 m juggler drops a ball in the shower 2 s after its switch from the cascade, in each of the
+    """A 1.35 m juggler drops a ball in the cascade 1.7 s after its switch from the shower, in each of the
     juggler's ways at the patterns' own timings; every pattern's beat and dwell 20 ms longer, with the
     feed-forward ahead, keeps every ball: the bake juggles that, and says so. Given a dwell of the user's, a
     schedule is tried in the ways alone."""
     from active_motion.controllers.tasks import juggle_rehearsal as rehearsal
 
-    result = bake(seconds=8.0, schedule="cascade:3,shower:5", height=1.6)
+    result = bake(seconds=8.0, schedule="shower:3,cascade:5", height=1.35)
     tried = result.meta["rehearsal"]
     assert len(tried) > 4 and all("tempo" not in q and q["first_miss"] is not None for q in tried[:4])
     assert tried[-1] == {"tempo": 0.02, "first_miss": None, "feed_forward": "ahead"}
@@ -307,7 +326,7 @@ def test_a_schedule_at_its_patterns_own_timings_is_rehearsed_at_tempos_after_its
     assert not kinds(result, "drop") and not kinds(result, "collision") and kinds(result, "transition")
     summary, _ = juggle.outcome(result.events, result.meta)
     assert "with every pattern's beat and dwell 20 ms longer and the feed-forward ahead (the first try" in summary
-    patterns = [p for p, _ in juggle.parse_schedule("cascade:3,shower:5", 0.2)]
+    patterns = [p for p, _ in juggle.parse_schedule("shower:3,cascade:5", 0.2)]
     assert [step for step, _ in rehearsal._schedule_options(patterns, own_timing=False)] == [0.0] * 4
 
 

@@ -4,7 +4,8 @@
   and gravity's acceleration, so the ball settles into the cup instead of bouncing; it lines up under
   the ball's path a little before, so no lip strikes the ball as the cup closes in. The catch is
   re-planned every control tick from the ball's fitted parabola until `STOP_REPLAN` before it. A hand
-  high above the ball (just after a fast throw of its own) drops beside the ball first (_from_above).
+  high above the ball (just after a fast throw of its own) drops beside the ball first (_from_above), and
+  one diving under a pass's catch point dives out of the pass's way (_dive_out).
 - decelerate and accelerate (ball in hand): one quintic from the catch to the release, which reverses
   the ball's fall and delivers the throw's velocity at the release point on the beat, the palm falling
   there with gravity's acceleration so the ball leaves it at once; it is split where its vertical
@@ -69,6 +70,12 @@ VIA_LEAD = 0.07       # s before the catch the hand is under the catch point
 VIA_DIP = 0.03        # m: how far under
 VIA_ACROSS = 0.5      # of the way across a meet from above goes by then (_meet_path)
 ABOVE_MARGIN = 0.02   # m: a palm less than this below where it would hold the ball is above it (_from_above)
+#: m: the least distance, ball centre to seat, a pass is predicted to keep from the catching hand while it
+#: dives under the catch point (_dive_out). At 1.75 m the shower's passes keep 0.089-0.09 from it; at 1.4 m
+#: 0.072, and the right palm's inner lip came down on the pass 0.07 s after its throw
+VIA_CLEAR = 0.088
+DIVE_TRIES = 3        # how many times over the shortfall a dive moves out, at most (_dive_out)
+DIVE_SAMPLES = 30     # times along the dive where the pass's distance is found (_dive_gap)
 NOMINAL_FALL = -2.5   # m/s: the fall assumed for a ball not yet thrown
 
 
@@ -244,7 +251,26 @@ class Hand:
         self.seg = self._meet_path(t_from, t_c, p0, v0, a0, point, vel, pass_, share >= 1.0)
         if est is not None and not pass_ and p0[2] - point[2] >= VIA_ABOVE and self._from_above(est, t_from):
             self.seg = self._meet_path(t_from, t_c, p0, v0, a0, point, vel, pass_, share >= 1.0, above=True)
+        if est is not None and pass_ and isinstance(self.seg, Chain):
+            self.seg = self._dive_out(est, t_from, lambda out: self._meet_path(
+                t_from, t_c, p0, v0, a0, point, vel, pass_, share >= 1.0, out=out))
         self.ctrl.plan(self.side, self.seg, t_from)
+
+    def _dive_out(self, est, t_from, path):
+        """The pass's meet (`path(out)`, diving under the catch point moved `out` across) that keeps the pass
+        (est: its catch time, centre and velocity) VIA_CLEAR from the seat while the hand dives: the dive as
+        planned where it does, else moved out, away from the ball, by its shortfall, twice it, three times
+        (DIVE_TRIES), the first that does (the last if none). A small juggler's hands are closer together,
+        and its dive from a high throw of its own passes beside the low pass as it comes across."""
+        seg = self.seg
+        gap, away = _dive_gap(seg, est, t_from)
+        if gap >= VIA_CLEAR:
+            return seg
+        for k in range(1, DIVE_TRIES + 1):
+            seg = path(away * (k * (VIA_CLEAR - gap)))
+            if _dive_gap(seg, est, t_from)[0] >= VIA_CLEAR:
+                break
+        return seg
 
     def _from_above(self, est, t_from):
         """Whether the planned meet comes down on the ball (est: its catch time, centre and velocity): the
@@ -258,12 +284,13 @@ class Hand:
         return bool(np.any(self.seg.at(t_c - taus)[:, 2] > under - ABOVE_MARGIN))
 
     @staticmethod
-    def _meet_path(t0, t_c, p0, v0, a0, point, vel, pass_, full, above=False):
+    def _meet_path(t0, t_c, p0, v0, a0, point, vel, pass_, full, above=False, out=None):
         """A quintic to the catch. A meet that matches the ball's velocity in full (`full`) lines up under
         the ball first (_lined_up); one for a pass (a 1) seen from high above is two quintics: first down
         under the catch point, then up to it, so the hand does not come down on the low ball on its way
         across. So is one that would come down on the ball (`above`, _from_above), its first quintic going
-        only VIA_ACROSS of the way across, so the hand drops clear of the ball beside it.
+        only VIA_ACROSS of the way across, so the hand drops clear of the ball beside it. `out` (m, x and y)
+        moves the point a pass's meet dives under (_dive_out).
 
         A long wait (MEET_LONG and MEET_FULL more) goes to the catch point first, at rest, and from there
         makes the meet of MEET_LONG: one quintic over the whole wait rises far above the catch to come down
@@ -286,6 +313,8 @@ class Hand:
         via = point - np.array([0.0, 0.0, VIA_DIP])
         if above:
             via[:2] = p0[:2] + VIA_ACROSS * (point[:2] - p0[:2])
+        if out is not None:
+            via[:2] += out
         via_v = np.array([vel[0], vel[1], 0.0])
         first = Quintic(t0, t_via, p0, v0, a0, via, via_v, np.zeros(3))
         return Chain(first, Quintic(t_via, t_c, via, via_v, np.zeros(3), point, vel, G))
@@ -503,6 +532,23 @@ def _capped_scoop(dwell, z_catch, z_release, down, up):
     (744). The push up takes at least MIN_PUSH."""
     t_dec = min((z_catch - z_release + 0.5 * up * dwell) / (0.5 * (down + up)), dwell - MIN_PUSH)
     return t_dec, z_catch - 0.5 * down * t_dec, up / (dwell - t_dec)
+
+
+def _dive_gap(seg, est, t_from):
+    """(the least distance between the ball's centre and the seat over the dive of a pass's meet, the first
+    of `seg`'s quintics; the unit vector across, x and y, from the ball to the seat there), the ball flying
+    as est (catch time, centre, velocity) says."""
+    t_c, centre, v = est
+    ts = np.linspace(t_from, seg.segs[0].t1, DIVE_SAMPLES)
+    tau = (t_c - ts)[:, None]
+    ball = np.asarray(centre) - tau * np.asarray(v) + 0.5 * tau ** 2 * G
+    seat = seg.at(ts)
+    seat[:, 2] += SEAT
+    gaps = np.linalg.norm(ball - seat, axis=1)
+    k = int(np.argmin(gaps))
+    across = seat[k, :2] - ball[k, :2]
+    size = float(np.hypot(*across))
+    return float(gaps[k]), (across / size if size > 0 else np.zeros(2))
 
 
 def _lined_up(t0, t_c, p0, v0, a0, point, vel):

@@ -142,12 +142,13 @@ def _schedule_options(patterns, own_timing):
     """(step, way) of a schedule's tries: each of WAYS at its patterns' timings (step 0), then, at their own
     timings, the rounds a pattern's tempos are tried in (rehearse), at the steps all its patterns allow.
 
-    The ways at its timings come first, so a schedule they keep juggles as it did before tempos were tried:
-    the issue's schedule keeps every ball in the first way at 1.65-2.2 m, and at 1.6 and 1.5 m dropped a
-    ball in the shower 2-3 s after its switch in every way (a pass struck the catching hand, come down on it
-    from its own 5), where the shower alone at 1.5 m keeps them only 40 ms slower, as its rehearsal found.
-    With the tempos too, the schedule keeps every ball 20 ms slower at 1.6 m and 40 ms slower at 1.5 m, both
-    with the feed-forward ahead."""
+    The ways at its timings come first, so a schedule they keep juggles as it did before tempos were tried
+    (the issue's schedule, in the first way at 1.55-2.0 m). Measured before the small juggler's dive moved
+    out from a pass (juggle_hand.Hand._dive_out), the issue's schedule at 1.6 and 1.5 m dropped a ball in
+    the shower 2-3 s after its switch in every way, and kept them 20 and 40 ms slower; since, the ways keep
+    it at 1.4-1.6 m; of the 24 switches between two of cascade, shower and fountain at 1.3-1.45 m (3 s,
+    then 5 s), 18 keep every ball in the ways, 3 more at a tempo moved (the shower into the cascade at 1.35
+    m 20 ms slower, with the feed-forward ahead), and 3, out of the shower at 1.3 and 1.35 m, not at all."""
     options = [(0.0, way) for way in WAYS]
     if own_timing:
         options += [(step, {"ahead": ahead, "avoid_early": early}) for early in (False, True)

@@ -127,8 +127,9 @@ def rehearse(build, pattern, own_timing=True, schedule=None):
         trial = Trial(build(q, way), f"rehearsing {what} {k + 1} of {len(options)}")
         yield trial
         miss = trial.first_miss()
-        timing = {"tempo": q} if schedule is not None and q else {}
-        if schedule is None and q is not None:
+        if schedule is not None:
+            timing = {"tempo": q} if q else {}
+        else:
             timing = {"beat": q.beat, "dwell": q.dwell}
         tried.append({**timing, "first_miss": miss, **_marks(way)})
         if miss is None:
@@ -145,7 +146,7 @@ def _schedule_options(patterns, own_timing):
     The ways at its timings come first, so a schedule they keep juggles as it did before tempos were tried
     (the issue's schedule, in the first way at 1.55-2.0 m). Measured before the small juggler's dive moved
     out from a pass (juggle_hand.Hand._dive_out), the issue's schedule at 1.6 and 1.5 m dropped a ball in
-    the shower 2-3 s after its switch in every way, and kept them 20 and 40 ms slower; since, the ways keep
+    the shower 1.3-2.6 s after its switch in every way, and kept them 20 and 40 ms slower; since, the ways keep
     it at 1.4-1.6 m; of the 24 switches between two of cascade, shower and fountain at 1.3-1.45 m (3 s,
     then 5 s), 18 keep every ball in the ways, 3 more at a tempo moved (the shower into the cascade at 1.35
     m 20 ms slower, with the feed-forward ahead), and 3, out of the shower at 1.3 and 1.35 m, not at all."""

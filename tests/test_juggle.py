@@ -173,8 +173,9 @@ def test_a_small_jugglers_dive_under_a_pass_moves_out_and_keeps_the_showers_pass
     dive_gap = jh._dive_gap
 
     def recorded(seg, est, t_from):
-        gaps.append(dive_gap(seg, est, t_from)[0])
-        return gaps[-1], dive_gap(seg, est, t_from)[1]
+        found = dive_gap(seg, est, t_from)
+        gaps.append(found[0])
+        return found
 
     monkeypatch.setattr(jh, "_dive_gap", recorded)
     s = juggle.Settings(seconds=6.0, pattern="shower", height=1.4).resolved()

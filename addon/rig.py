@@ -8,8 +8,12 @@ from mathutils import Matrix
 
 from . import shapes as shape_mesh
 
+#: base colours by the shapes' material names; the juggling balls (juggle_model: ball_0 to ball_4, the next
+#: ball taking the first's colour again) each have their own, so the eye can follow one through the pattern
 MATERIALS = {"skin": (0.87, 0.62, 0.49), "wood": (0.45, 0.28, 0.14), "rope": (0.75, 0.72, 0.65),
-             "cloth": (0.16, 0.32, 0.62), "ball": (0.85, 0.15, 0.10), "metal": (0.6, 0.6, 0.65)}
+             "cloth": (0.16, 0.32, 0.62), "metal": (0.6, 0.6, 0.65),
+             "ball_0": (0.85, 0.12, 0.08), "ball_1": (0.95, 0.72, 0.05), "ball_2": (0.08, 0.32, 0.85),
+             "ball_3": (0.12, 0.62, 0.18), "ball_4": (0.55, 0.18, 0.70)}
 
 
 def bone_offset(rig, body):

@@ -119,6 +119,15 @@ def test_every_panel_setting_reaches_the_core(registered):
     assert CORE_FIELDS["juggle"](registered.active_motion.juggle)["variation"] == pytest.approx(0.4)
 
 
+def test_each_juggling_ball_has_a_colour_of_its_own(registered):
+    """The balls are told apart by colour (they were once all the fallback grey); none is grey."""
+    registered.active_motion.juggle.seconds = 0.5
+    assert bpy.ops.active_motion.simulate_juggle() == {"FINISHED"}
+    colours = [tuple(bpy.data.objects[f"ball_{i}"].active_material.diffuse_color[:3]) for i in range(3)]
+    assert len(set(colours)) == 3
+    assert all(max(c) - min(c) > 0.5 for c in colours), colours
+
+
 def test_simulate_juggle_bakes_and_reports_a_drop_as_a_warning(registered):
     from types import SimpleNamespace
 

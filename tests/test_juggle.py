@@ -184,6 +184,26 @@ def test_a_small_jugglers_dive_under_a_pass_moves_out_and_keeps_the_showers_pass
     assert not kinds(result, "drop") and not kinds(result, "collision") and len(kinds(result, "catch")) >= 20
 
 
+def test_a_small_jugglers_passing_hand_gets_across_before_its_own_pass_and_keeps_the_showers_balls(monkeypatch):
+    """A 1.2 m juggler's passing hand, on its way in and up to the falling 5 just after its pass, struck that
+    pass with its finger 0.15 s after the throw (the shower at its own timing dropped it at 1.5 s). Where
+    the meet would close in on the pass, the hand gets across to under the catch point first, and the
+    shower keeps every ball."""
+    moved = []
+    clear = jh.Hand._clear_own_pass
+
+    def recorded(hand, *args):
+        seg = clear(hand, *args)
+        moved.append(seg is not hand.seg)
+        return seg
+
+    monkeypatch.setattr(jh.Hand, "_clear_own_pass", recorded)
+    s = juggle.Settings(seconds=8.0, pattern="shower", height=1.2, mass=23.0).resolved()
+    result = simulate(juggle._build(s, [(jp.resolve("shower"), s.seconds)]))
+    assert sum(moved) >= 5
+    assert not kinds(result, "drop") and not kinds(result, "collision") and len(kinds(result, "catch")) >= 30
+
+
 def test_a_dwell_too_short_for_the_gentle_grip_takes_the_ball_quickly_and_keeps_it():
     """The gentle grip needs jh.GENTLE_DWELL to close and open again; in a shorter dwell the fingers snap
     shut (with the gentle grip this cascade rolled a ball to the cup's lip and dropped all three by 3 s)."""
@@ -210,13 +230,15 @@ def test_a_pattern_left_at_its_own_timing_juggles_at_the_first_tempo_its_rehears
 
 
 def test_a_try_that_drops_a_ball_late_in_the_clip_is_not_the_bake():
-    """Each try covers the whole clip: 1227 juggled 20 ms faster keeps every ball for 10 s and drops one
-    at 10.04 s (a rehearsal of the first 10 s took that tempo); the rehearsal goes on, and 40 ms faster
-    keeps every ball to the end of the 12 s clip, the bake kept from the rehearsal."""
-    result = tasks.runner(juggle, juggle.Settings(seconds=12.0, pattern="1227").resolved(), 200.0).run()
+    """Each try covers the whole clip: 5357 at its own tempo with the feed-forward ahead keeps every ball
+    for 10 s and drops one at 10.8 s (a rehearsal of the first 10 s would have taken it); the rehearsal
+    goes on, and 20 ms faster keeps every ball to the end of the 12 s clip, the bake kept from the
+    rehearsal. (1227 was the example here until the hand that threw a pass kept clear of it: now its
+    own tempo keeps every ball.)"""
+    result = tasks.runner(juggle, juggle.Settings(seconds=12.0, pattern="5357").resolved(), 200.0).run()
     tried = result.meta["rehearsal"]
-    assert [q["first_miss"] is None for q in tried] == [False, False, False, True]
-    assert 10.0 < tried[1]["first_miss"] < 12.0
+    assert [q["first_miss"] is None for q in tried] == [False, False, False, False, True]
+    assert 10.0 < tried[3]["first_miss"] < 12.0
     assert result.meta["pattern_timing"][0]["beat"] == pytest.approx(tried[-1]["beat"])
     assert not kinds(result, "drop") and not kinds(result, "collision")
     assert result.trace.count == 12 * 200 + 1
@@ -239,10 +261,10 @@ def test_where_no_tempo_keeps_every_ball_the_rehearsal_tries_them_with_the_feed_
 
 
 def test_where_neither_feed_forward_keeps_every_ball_the_rehearsal_tries_40_ms_slower():
-    """17 at --variation 1 (seed 1) drops a ball within 9 s at each of its four tempos with either
+    """17 at --variation 1 (seed 4) drops a ball within 9 s at each of its four tempos with either
     feed-forward; 40 ms slower it drops one with the feed-forward of the tick's start and keeps every ball
     with it ahead, and that try is the bake."""
-    settings = juggle.Settings(seconds=10.0, pattern="17", variation=1.0, seed=1).resolved()
+    settings = juggle.Settings(seconds=10.0, pattern="17", variation=1.0, seed=4).resolved()
     result = tasks.runner(juggle, settings, 200.0).run()
     tried = result.meta["rehearsal"]
     assert len(tried) == 10 and all(q["first_miss"] < 9.0 for q in tried[:-1])

@@ -25,7 +25,7 @@ from . import juggle_ik as ik
 from . import juggle_patterns as jp
 from . import siteswap
 from .juggle_model import SEAT, SIDES
-from .juggle_plan import G, Axes, Chain, Quintic
+from .juggle_plan import G, Axes, Chain, Quintic, flight
 
 STATES = ("meet", "decelerate", "accelerate", "follow")
 FOLLOW = 0.05         # s the hand follows the released ball (the paper's 0.05 s)
@@ -71,12 +71,19 @@ VIA_DIP = 0.03        # m: how far under
 VIA_ACROSS = 0.5      # of the way across a meet from above goes by then (_meet_path)
 ABOVE_MARGIN = 0.02   # m: a palm less than this below where it would hold the ball is above it (_from_above)
 #: m: the least distance, ball centre to seat, a pass is predicted to keep from the catching hand while it
-#: dives under the catch point (_dive_out). At 1.75 m the shower's passes keep 0.089-0.09 from it; at 1.4 m
-#: 0.072, and the right palm's inner lip came down on the pass 0.07 s after its throw
+#: dives under the catch point (_dive_out), and from the hand that threw it (_clear_own_pass). At 1.75 m the
+#: shower's passes keep 0.089-0.09 from the diving hand; at 1.4 m 0.072, and the right palm's inner lip came
+#: down on the pass 0.07 s after its throw
 VIA_CLEAR = 0.088
 DIVE_TRIES = 3        # how many times over the shortfall a dive moves out, at most (_dive_out)
 DIVE_SAMPLES = 30     # times along the dive where the pass's distance is found (_dive_gap)
 NOMINAL_FALL = -2.5   # m/s: the fall assumed for a ball not yet thrown
+#: s into a meet from which the hand's own pass, just thrown, counts as closed in on (_clear_own_pass): at the
+#: start it has only just left the palm
+PASS_LOOK = 0.04
+#: of a meet's time that a hand clearing its own pass takes to get across under the catch point
+#: (_clear_own_pass). The 1.2 m shower, 30 s at its own timing: 0.25-0.5 keep every ball, 0.2 dropped at 1.7 s
+PASS_ACROSS = 0.35
 
 
 @dataclass(frozen=True)
@@ -130,6 +137,7 @@ class Hand:
         self.caught = self.throwing = False
         self.t_decide = np.inf
         self.release = None      # (position, velocity, acceleration) of the palm at the release
+        self.passed = None       # the ball of the hand's last throw where that throw was a pass (a 1)
 
     def _machine(self):
         ts = [Transition("meet", "decelerate", lambda ob: ob["t"] >= self.t_catch, "meets the ball"),
@@ -254,6 +262,8 @@ class Hand:
         if est is not None and pass_ and isinstance(self.seg, Chain):
             self.seg = self._dive_out(est, t_from, lambda out: self._meet_path(
                 t_from, t_c, p0, v0, a0, point, vel, pass_, share >= 1.0, out=out))
+        if self.passed is not None:
+            self.seg = self._clear_own_pass(t_from, t_c, p0, v0, a0, point, vel)
         self.ctrl.plan(self.side, self.seg, t_from)
 
     def _dive_out(self, est, t_from, path):
@@ -271,6 +281,29 @@ class Hand:
             if _dive_gap(seg, est, t_from)[0] >= VIA_CLEAR:
                 break
         return seg
+
+    def _clear_own_pass(self, t_from, t_c, p0, v0, a0, point, vel):
+        """The meet planned (self.seg), or one that keeps clear of the pass this hand has just thrown: where the
+        pass, flying as seen, comes closer than VIA_CLEAR to the seat after PASS_LOOK, the hand goes across
+        first, to under the catch point for PASS_ACROSS of the meet, and there takes up the ball's velocity
+        across, while its height follows the meet planned; taken where it keeps the pass further off. A small
+        juggler's hands are close together: at 1.2 m the shower's passing hand, on its way in and up to the
+        falling 5, struck its own pass with the finger 0.15 s after throwing it. (Going under the catch point
+        at rest and rising from there, the hand had too little time to match a 7's fall, and 17 lost its
+        balls.)"""
+        seen = self.ctrl.seen(self.passed)
+        t_look, t_via = t_from + PASS_LOOK, t_from + PASS_ACROSS * (t_c - t_from)
+        if (seen is None or self.ctrl.rec.holder[self.passed] >= 0 or t_c - t_via < 2 * LINE_UP
+                or t_c - t_from >= MEET_LONG + MEET_FULL):
+            return self.seg
+        gap = _flight_gap(self.seg, seen, t_look, t_c, self.ctrl.step_dt)
+        if gap >= VIA_CLEAR:
+            return self.seg
+        rest, flat = np.zeros(3), np.array([vel[0], vel[1], 0.0])
+        across = Chain(Quintic(t_from, t_via, p0, v0, a0, point, rest, rest),
+                       Quintic(t_via, t_c, point, rest, rest, point, flat, rest))
+        seg = Axes(across, self.seg)
+        return seg if _flight_gap(seg, seen, t_look, t_c, self.ctrl.step_dt) > gap else self.seg
 
     def _from_above(self, est, t_from):
         """Whether the planned meet comes down on the ball (est: its catch time, centre and velocity): the
@@ -499,6 +532,7 @@ class Hand:
     def _enter_follow(self, t):
         if self.ball is not None:
             self.ctrl.thrown(self.side, self.ball, self.program.slot(self.k), self.release, self.t_release)
+        self.passed = self.ball if self.value == 1 else None
         self.seg = follow_path(self.t_release, self.release, self.value)
         self.t_end = self.t_release + FOLLOW
         self.ctrl.plan(self.side, self.seg, self.t_release)
@@ -541,7 +575,20 @@ def _dive_gap(seg, est, t_from):
     t_c, centre, v = est
     ts = np.linspace(t_from, seg.segs[0].t1, DIVE_SAMPLES)
     tau = (t_c - ts)[:, None]
-    ball = np.asarray(centre) - tau * np.asarray(v) + 0.5 * tau ** 2 * G
+    return _nearest(seg, ts, np.asarray(centre) - tau * np.asarray(v) + 0.5 * tau ** 2 * G)
+
+
+def _flight_gap(seg, seen, t0, t1, dt):
+    """The least distance between a ball flying as `seen` says (time, position, velocity) and the seat over
+    `seg` from t0 to t1."""
+    t_ref, p, v = seen
+    ts = np.linspace(t0, t1, DIVE_SAMPLES)
+    return _nearest(seg, ts, flight(np.asarray(p), np.asarray(v), ts - t_ref, dt))[0]
+
+
+def _nearest(seg, ts, ball):
+    """(the least distance between the ball's centres at times `ts` (one row a time) and the seat over `seg`
+    then; the unit vector across, x and y, from the ball to the seat at that time)."""
     seat = seg.at(ts)
     seat[:, 2] += SEAT
     gaps = np.linalg.norm(ball - seat, axis=1)

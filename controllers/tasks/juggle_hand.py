@@ -262,7 +262,7 @@ class Hand:
         if est is not None and pass_ and isinstance(self.seg, Chain):
             self.seg = self._dive_out(est, t_from, lambda out: self._meet_path(
                 t_from, t_c, p0, v0, a0, point, vel, pass_, share >= 1.0, out=out))
-        if self.passed is not None:
+        if self.passed is not None and self.ctrl.rec.holder[self.passed] < 0:
             self.seg = self._clear_own_pass(t_from, t_c, p0, v0, a0, point, vel)
         self.ctrl.plan(self.side, self.seg, t_from)
 
@@ -283,18 +283,17 @@ class Hand:
         return seg
 
     def _clear_own_pass(self, t_from, t_c, p0, v0, a0, point, vel):
-        """The meet planned (self.seg), or one that keeps clear of the pass this hand has just thrown: where the
-        pass, flying as seen, comes closer than VIA_CLEAR to the seat after PASS_LOOK, the hand goes across
-        first, to under the catch point for PASS_ACROSS of the meet, and there takes up the ball's velocity
-        across, while its height follows the meet planned; taken where it keeps the pass further off. A small
-        juggler's hands are close together: at 1.2 m the shower's passing hand, on its way in and up to the
-        falling 5, struck its own pass with the finger 0.15 s after throwing it. (Going under the catch point
-        at rest and rising from there, the hand had too little time to match a 7's fall, and 17 lost its
-        balls.)"""
-        seen = self.ctrl.seen(self.passed)
+        """The meet planned (self.seg), or one that keeps clear of the pass this hand has just thrown, still in
+        the air: where the pass, flying as seen, comes closer than VIA_CLEAR to the seat after PASS_LOOK, the
+        hand goes across first, to under the catch point for PASS_ACROSS of the meet, and there takes up the
+        ball's velocity across, while its height follows the meet planned; taken where it keeps the pass
+        further off. A small juggler's hands are close together: at 1.2 m the shower's passing hand, on its
+        way in and up to the falling 5, struck its own pass with the finger 0.15 s after throwing it. (Going
+        under the catch point at rest and rising from there, the hand had too little time to match a 7's
+        fall, and 17 lost its balls.)"""
         t_look, t_via = t_from + PASS_LOOK, t_from + PASS_ACROSS * (t_c - t_from)
-        if (seen is None or self.ctrl.rec.holder[self.passed] >= 0 or t_c - t_via < 2 * LINE_UP
-                or t_c - t_from >= MEET_LONG + MEET_FULL):
+        seen = self.ctrl.seen(self.passed)
+        if seen is None or t_c - t_via < 2 * LINE_UP or t_c - t_from >= MEET_LONG + MEET_FULL:
             return self.seg
         gap = _flight_gap(self.seg, seen, t_look, t_c, self.ctrl.step_dt)
         if gap >= VIA_CLEAR:

@@ -9,6 +9,7 @@ from active_motion.controllers import sim, tasks
 from active_motion.controllers.errors import InputError
 from active_motion.controllers.sim import simulate
 from active_motion.controllers.tasks import juggle, juggle_hand as jh, juggle_model, juggle_patterns as jp
+from active_motion.controllers.tasks import juggle_rehearsal as rehearsal
 from active_motion.controllers.tasks.juggle_model import SEAT
 
 from conftest import run_cli
@@ -204,6 +205,25 @@ def test_a_small_jugglers_passing_hand_gets_across_before_its_own_pass_and_keeps
     assert not kinds(result, "drop") and not kinds(result, "collision") and len(kinds(result, "catch")) >= 30
 
 
+def test_a_small_jugglers_meet_stays_in_the_arms_range_and_keeps_the_fountains_balls(monkeypatch):
+    """Matching a 4's fall in full, a 1.3 m juggler's hand rose above its shoulder to meet it, the wrist far
+    past its range; the palm tipped and the finger struck the ball (a fountain 20 ms slower than its own
+    dropped one at 1.3 s). Such a meet matches less of the fall until the arm keeps within jh.REACH_SLACK
+    of its range, and the fountain keeps every ball."""
+    reach = []
+    plan_meet = jh.Hand._plan_meet
+
+    def recorded(hand, *args):
+        plan_meet(hand, *args)
+        reach.append(hand.ctrl.overreach[hand.side])
+
+    monkeypatch.setattr(jh.Hand, "_plan_meet", recorded)
+    s = juggle.Settings(seconds=10.0, pattern="fountain", height=1.3, mass=27.0).resolved()
+    result = simulate(juggle._build(s, [(rehearsal.shifted(jp.resolve("fountain"), 0.02), s.seconds)]))
+    assert sum(r > jh.REACH_SLACK for r in reach) >= 3     # meets planned past the range, and planned again
+    assert not kinds(result, "drop") and not kinds(result, "collision") and len(kinds(result, "catch")) >= 25
+
+
 def test_a_dwell_too_short_for_the_gentle_grip_takes_the_ball_quickly_and_keeps_it():
     """The gentle grip needs jh.GENTLE_DWELL to close and open again; in a shorter dwell the fingers snap
     shut (with the gentle grip this cascade rolled a ball to the cup's lip and dropped all three by 3 s)."""
@@ -312,8 +332,6 @@ def test_a_default_timing_that_keeps_its_balls_stays_and_a_timing_given_is_kept(
     """Only a default timing's tempo is rehearsed; at a timing the user gave, a dwell and flight, only the
     juggler's ways are (juggle_rehearsal.WAYS), at that timing; a schedule that keeps every ball in the
     first way at its patterns' timings juggles there."""
-    from active_motion.controllers.tasks import juggle_rehearsal as rehearsal
-
     own = juggle.scenario(juggle.Settings(seconds=12.0, pattern="cascade"))
     assert own.extra_meta["rehearsal"] == [{"beat": 0.26, "dwell": 0.26, "first_miss": None}]
     assert own.controller.program.patterns[0].beat == jp.resolve("cascade").beat
@@ -332,24 +350,23 @@ def test_a_default_timing_that_keeps_its_balls_stays_and_a_timing_given_is_kept(
 
 
 def test_a_schedule_at_its_patterns_own_timings_is_rehearsed_at_tempos_after_its_ways():
-    """A 1.35 m juggler drops a ball in the cascade 1.7 s after its switch from the shower, in each of the
+    """A 1.35 m juggler drops a ball in the fountain 2.6 s after its switch from the shower, in each of the
     juggler's ways at the patterns' own timings; every pattern's beat and dwell 20 ms longer, with the
     feed-forward ahead, keeps every ball: the bake juggles that, and says so. Given a dwell of the user's, a
-    schedule is tried in the ways alone."""
-    from active_motion.controllers.tasks import juggle_rehearsal as rehearsal
-
-    result = bake(seconds=8.0, schedule="shower:3,cascade:5", height=1.35)
+    schedule is tried in the ways alone. (The example was the shower into the cascade until the meet kept
+    within the arm's range, Hand's REACH_SLACK: that one now keeps every ball at its first try.)"""
+    result = bake(seconds=8.0, schedule="shower:3,fountain:5", height=1.35)
     tried = result.meta["rehearsal"]
     assert len(tried) > 4 and all("tempo" not in q and q["first_miss"] is not None for q in tried[:4])
     assert tried[-1] == {"tempo": 0.02, "first_miss": None, "feed_forward": "ahead"}
     timing = {p["name"]: p for p in result.meta["pattern_timing"]}
-    for name in ("cascade", "shower"):
+    for name in ("fountain", "shower"):
         own = jp.resolve(name)
         assert (timing[name]["beat"], timing[name]["dwell"]) == pytest.approx((own.beat + 0.02, own.dwell + 0.02))
     assert not kinds(result, "drop") and not kinds(result, "collision") and kinds(result, "transition")
     summary, _ = juggle.outcome(result.events, result.meta)
     assert "with every pattern's beat and dwell 20 ms longer and the feed-forward ahead (the first try" in summary
-    patterns = [p for p, _ in juggle.parse_schedule("shower:3,cascade:5", 0.2)]
+    patterns = [p for p, _ in juggle.parse_schedule("shower:3,fountain:5", 0.2)]
     assert [step for step, _ in rehearsal._schedule_options(patterns, own_timing=False)] == [0.0] * 4
 
 

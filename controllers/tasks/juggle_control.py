@@ -78,6 +78,7 @@ class JuggleController:
         self.load_force = np.zeros((RING, 2, 3))     # m (a_d - g) of a held ball, per tick and hand
         self._jac = np.zeros((3, model.nv))
         self.filled = [-1, -1]
+        self.overreach = [0.0, 0.0]                  # rad: how far each hand's last plan takes a joint past its range
         self.hist = np.zeros((FIT_SAMPLES, n_balls, 3))
         self.fit = ParabolaFit(FIT_SAMPLES, control_dt, self.step_dt)
         self.released = [-np.inf] * n_balls           # when each ball last left a hand
@@ -106,6 +107,8 @@ class JuggleController:
                    for h, sl in enumerate(self.dof_slices))
         self.arm_act = np.array([m.actuator(n).id for row in names for n in row])
         self.act_adr = np.array([m.actuator_actadr[a] for a in self.arm_act])
+        # each arm joint's range (the left arm's: the right mirrors its axes, so its angles share the range)
+        self.q_low, self.q_high = (np.array([m.jnt_range[m.joint(n).id, i] for n in names[0]]) for i in (0, 1))
         self.kp = m.actuator_gainprm[self.arm_act, 0].copy()
         self.inv_kp = 1.0 / self.kp
         self.kv = -m.actuator_biasprm[self.arm_act, 2].copy()
@@ -237,6 +240,7 @@ class JuggleController:
         cols = slice(5 * side, 5 * side + 5)
         qdd = (q[2] - 2 * q[1] + q[0]) / DERIV ** 2
         self.q[idx, cols] = q[1]
+        self.overreach[side] = max(float((self.q_low - q[1]).max()), float((q[1] - self.q_high).max()))
         self.qdd[idx, cols] = qdd
         self.kv_qd[idx, cols] = self.kv[cols] * ((q[2] - q[0]) / (2 * DERIV))
         self.kvdt_qdd[idx, cols] = self.kv_dt[cols] * qdd

@@ -4,8 +4,9 @@
   and gravity's acceleration, so the ball settles into the cup instead of bouncing; it lines up under
   the ball's path a little before, so no lip strikes the ball as the cup closes in. The catch is
   re-planned every control tick from the ball's fitted parabola until `STOP_REPLAN` before it. A hand
-  high above the ball (just after a fast throw of its own) drops beside the ball first (_from_above), and
-  one diving under a pass's catch point dives out of the pass's way (_dive_out).
+  high above the ball (just after a fast throw of its own) drops beside the ball first (_from_above), one
+  diving under a pass's catch point dives out of the pass's way (_dive_out), and one that would take the
+  arm far past a joint's range matches less of the fall (REACH_SLACK).
 - decelerate and accelerate (ball in hand): one quintic from the catch to the release, which reverses
   the ball's fall and delivers the throw's velocity at the release point on the beat, the palm falling
   there with gravity's acceleration so the ball leaves it at once; it is split where its vertical
@@ -64,6 +65,18 @@ CAPPED_RISE = 0.15
 #: 2 cm (261 before; 11 more, 4174 lost), 269 with none (73, 615 and 714 lost)
 REACH_DIP = 0.02
 MIN_PUSH = 0.06       # s: the shortest push up to a capped release
+#: rad: how far past a joint's range (juggle_model) a planned meet may take the arm. Further, the meet matches
+#: REACH_BACKOFF as much of the fall, up to REACH_TRIES times: a fast fall matched in full sends the palm up
+#: to meet it, and a small juggler's (1.2-1.4 m) rose above its shoulder, a joint (mostly the wrist, past its
+#: 70 degrees of extension) 30-100 degrees past its range; the palm tipped and the finger struck the ball
+#: (the 1.2 m fountain dropped within 2.3 s at each of 21 tempos and dwells). A 1.75 m juggler's named
+#: patterns go at most 10 degrees past (the fountain's and 531's meets) and keep their paths; its 6s' meets
+#: go 26 past (46, 62, 64). Measured, 30 s with the rehearsal: the 1.2 m fountain and the issue's 60 s
+#: schedule at 1.3 and 1.35 m keep every ball (they dropped before); of the 358 siteswaps, 325 at 1.75 m
+#: (324 before, none lost) and 283 at 1.6 m (287: 1663's rotations lost)
+REACH_SLACK = np.radians(20.0)
+REACH_BACKOFF = 0.75
+REACH_TRIES = 4
 LINE_UP = 0.05        # s before the catch the hand is under the ball's line, moving with it across
 VIA_ABOVE = 0.15      # m: a hand this far above the catch point of a pass gets under it first
 VIA_LEAD = 0.07       # s before the catch the hand is under the catch point
@@ -251,17 +264,26 @@ class Hand:
         # a short meet matches only part of the fall: matching it all would throw the hand up first
         share = jp.match(prog.patterns[slot.pattern], slot.arrives) * min(1.0, (t_c - t_from) / MEET_FULL)
         share = min(share, jp.MATCH_TOP / max(abs(vel[2]), jp.MATCH_TOP))
-        vel = [v * share for v in vel]
+        start = self.seg.state(t_from)
+        for _ in range(REACH_TRIES):
+            self._plan_meet(t_from, t_c, start, point, [v * share for v in vel], share >= 1.0, est, slot)
+            if self.ctrl.overreach[self.side] <= REACH_SLACK:
+                break
+            share *= REACH_BACKOFF
+
+    def _plan_meet(self, t_from, t_c, start, point, vel, full, est, slot):
+        """Plan the meet from `start` (the palm's position, velocity and acceleration at t_from) to `point`,
+        the ball to be met at t_c with velocity `vel` (`full`: all of the ball's)."""
         self.target = (t_c, point, vel)
         self.t_catch = t_c
-        p0, v0, a0 = self.seg.state(t_from)
+        p0, v0, a0 = start
         point, vel, pass_ = np.array(point), np.array(vel), slot.arrives == 1
-        self.seg = self._meet_path(t_from, t_c, p0, v0, a0, point, vel, pass_, share >= 1.0)
+        self.seg = self._meet_path(t_from, t_c, p0, v0, a0, point, vel, pass_, full)
         if est is not None and not pass_ and p0[2] - point[2] >= VIA_ABOVE and self._from_above(est, t_from):
-            self.seg = self._meet_path(t_from, t_c, p0, v0, a0, point, vel, pass_, share >= 1.0, above=True)
+            self.seg = self._meet_path(t_from, t_c, p0, v0, a0, point, vel, pass_, full, above=True)
         if est is not None and pass_ and isinstance(self.seg, Chain):
             self.seg = self._dive_out(est, t_from, lambda out: self._meet_path(
-                t_from, t_c, p0, v0, a0, point, vel, pass_, share >= 1.0, out=out))
+                t_from, t_c, p0, v0, a0, point, vel, pass_, full, out=out))
         if self.passed is not None and self.ctrl.rec.holder[self.passed] < 0:
             self.seg = self._clear_own_pass(t_from, t_c, p0, v0, a0, point, vel)
         self.ctrl.plan(self.side, self.seg, t_from)

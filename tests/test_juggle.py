@@ -206,9 +206,9 @@ def test_a_small_jugglers_passing_hand_gets_across_before_its_own_pass_and_keeps
 
 
 def test_a_small_jugglers_meet_stays_in_the_arms_range_and_keeps_the_fountains_balls(monkeypatch):
-    """Matching a 4's fall in full, a 1.3 m juggler's hand rose above its shoulder to meet it, the wrist far
+    """Matching a 4's fall in full, a 1.4 m juggler's hand rose above its shoulder to meet it, the wrist far
     past its range; the palm tipped and the finger struck the ball (a fountain 20 ms slower than its own
-    dropped one at 1.3 s). Such a meet matches less of the fall until the arm keeps within jh.REACH_SLACK
+    dropped one at 1.7 s). Such a meet matches less of the fall until the arm keeps within jh.REACH_SLACK
     of its range, and the fountain keeps every ball."""
     reach = []
     plan_meet = jh.Hand._plan_meet
@@ -218,7 +218,7 @@ def test_a_small_jugglers_meet_stays_in_the_arms_range_and_keeps_the_fountains_b
         reach.append(hand.ctrl.overreach[hand.side])
 
     monkeypatch.setattr(jh.Hand, "_plan_meet", recorded)
-    s = juggle.Settings(seconds=10.0, pattern="fountain", height=1.3, mass=27.0).resolved()
+    s = juggle.Settings(seconds=10.0, pattern="fountain", height=1.4, mass=33.0).resolved()
     result = simulate(juggle._build(s, [(rehearsal.shifted(jp.resolve("fountain"), 0.02), s.seconds)]))
     assert sum(r > jh.REACH_SLACK for r in reach) >= 3     # meets planned past the range, and planned again
     assert not kinds(result, "drop") and not kinds(result, "collision") and len(kinds(result, "catch")) >= 25

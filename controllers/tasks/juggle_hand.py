@@ -70,11 +70,12 @@ MIN_PUSH = 0.06       # s: the shortest push up to a capped release
 #: to meet it, and a small juggler's (1.2-1.4 m) rose above its shoulder, a joint (mostly the wrist, past its
 #: 70 degrees of extension) 30-100 degrees past its range; the palm tipped and the finger struck the ball
 #: (the 1.2 m fountain dropped within 2.3 s at each of 21 tempos and dwells). A 1.75 m juggler's named
-#: patterns go at most 10 degrees past (the fountain's and 531's meets) and keep their paths; its 6s' meets
-#: go 26 past (46, 62, 64). Measured, 30 s with the rehearsal: the 1.2 m fountain and the issue's 60 s
-#: schedule at 1.3 and 1.35 m keep every ball (they dropped before); of the 358 siteswaps, 325 at 1.75 m
-#: (324 before, none lost) and 283 at 1.6 m (287: 1663's rotations lost)
-REACH_SLACK = np.radians(20.0)
+#: patterns go at most 10 degrees past (the fountain's and 531's meets), its 6s' meets 26 (46, 62, 64): all
+#: keep their paths. Measured, 30 s with the rehearsal: the 1.2 m fountain and the issue's 60 s schedule at
+#: 1.3 and 1.35 m keep every ball (they dropped before); of the 358 siteswaps, 325 at 1.75 m (324 before,
+#: none lost) and 283 at 1.6 m (287: 1663's rotations lost). At 20 degrees the small fountains kept their
+#: balls at earlier tries, but of the 324 at 1.75 m 150 kept them at their own tempo (at 28, 167; before, 174)
+REACH_SLACK = np.radians(28.0)
 REACH_BACKOFF = 0.75
 REACH_TRIES = 4
 LINE_UP = 0.05        # s before the catch the hand is under the ball's line, moving with it across

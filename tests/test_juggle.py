@@ -354,7 +354,8 @@ def test_a_schedule_at_its_patterns_own_timings_is_rehearsed_at_tempos_after_its
     juggler's ways at the patterns' own timings; every pattern's beat and dwell 20 ms longer, with the
     feed-forward ahead, keeps every ball: the bake juggles that, and says so. Given a dwell of the user's, a
     schedule is tried in the ways alone. (The example was the shower into the cascade until the meet kept
-    within the arm's range, Hand's REACH_SLACK: that one now keeps every ball at its first try.)"""
+    within the arm's range, Hand's REACH_SLACK: that one now keeps every ball 20 ms longer in the first
+    way.)"""
     result = bake(seconds=8.0, schedule="shower:3,fountain:5", height=1.35)
     tried = result.meta["rehearsal"]
     assert len(tried) > 4 and all("tempo" not in q and q["first_miss"] is not None for q in tried[:4])
